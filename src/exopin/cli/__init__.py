@@ -1,0 +1,210 @@
+"""Command-line interface: argument parsing and error reporting only.
+
+Each command lives in ``exopin/cli/<command>.py`` with ``add_parser(sub, common)``
+and ``run(args) -> int`` and calls one library function. Usage errors exit
+with status 2, input errors (:class:`~exopin.exceptions.ExopinError`) with 1;
+either way the user sees one line on stderr and no traceback, and nothing is
+left half-written (every output goes through :func:`exopin.io.atomic_write`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import math
+import re
+import sys
+import warnings
+
+from ..exceptions import ExopinError, ExopinWarning
+
+COMMANDS = ("urdf", "variants", "swing", "sweep", "reproduce", "view", "map", "validate",
+            "freeswing", "select", "identify")
+
+_UNIT_SCALE = {
+    "m": {"m": 1.0, "cm": 0.01, "mm": 0.001},
+    "kg": {"kg": 1.0, "g": 0.001},
+    "rad/s": {"rad/s": 1.0},
+    "deg": {"deg": 1.0},
+    "kg m^2": {"kgm^2": 1.0, "kg*m^2": 1.0, "kgm2": 1.0},
+    "s": {"s": 1.0},
+    "": {},
+}
+_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:nan|inf|infinity))\s*(\S*)\s*$",
+                     re.IGNORECASE)
+
+
+def number(unit: str = "", *, integer: bool = False):
+    """An argparse type: a number, optionally followed by a unit of the parameter's kind.
+
+    ``0.42``, ``0.42m``, ``420mm`` are lengths; a suffix of another kind is
+    refused. The range is checked by the library (exit status 1).
+    """
+    def parse(text: str) -> float | int:
+        m = _NUMBER.match(text)
+        if not m:
+            kind = f" (optionally with a unit: {', '.join(_UNIT_SCALE[unit])})" if _UNIT_SCALE[unit] else ""
+            raise argparse.ArgumentTypeError(f"must be a {'whole ' if integer else ''}number{kind}, got {text!r}")
+        value, suffix = float(m.group(1)), m.group(2)
+        if suffix:
+            scales = _UNIT_SCALE[unit]
+            if suffix not in scales:
+                accepted = ", ".join(scales) if scales else "none (a plain number)"
+                raise argparse.ArgumentTypeError(f"unit {suffix!r} not accepted; units: {accepted}")
+            value *= scales[suffix]
+        if integer:
+            if not math.isfinite(value) or value != int(value):
+                raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}")
+            return int(value)
+        return value
+
+    parse.__name__ = f"number[{unit}]" if unit else "number"
+    return parse
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr, exit status 2."""
+
+    def error(self, message: str):  # noqa: D401
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+class Common:
+    """Options and helpers shared by the commands."""
+
+    number = staticmethod(number)
+
+    @staticmethod
+    def add_design_options(p: argparse.ArgumentParser, *, urdf_positional: bool = False) -> None:
+        """Add the design options of ``exopin urdf`` (and optionally a URDF positional)."""
+        if urdf_positional:
+            p.add_argument("urdf", nargs="?", default=None,
+                           help="URDF file of the leg (default: the standard design with the options below)")
+        g = p.add_argument_group("design (default: the standard ExoRoboWalker)")
+        g.add_argument("--name", help="design name (URDF robot name)")
+        g.add_argument("--thigh", type=number("m"), help="thigh length l1 [m] (0.42)")
+        g.add_argument("--shank", type=number("m"), help="shank length l2 [m] (0.42)")
+        g.add_argument("--hip-mass", type=number("kg"), help="hip actuator mass [kg] (visual only)")
+        g.add_argument("--knee-mass", type=number("kg"), help="knee actuator mass m1 [kg] (1.0)")
+        g.add_argument("--ankle-mass", type=number("kg"), help="ankle actuator mass m2 [kg] (1.5)")
+        g.add_argument("--ratio", type=number(), help="gear ratio N of hip and knee (160)")
+        g.add_argument("--hip-ratio", type=number(), help="gear ratio N of the hip")
+        g.add_argument("--knee-ratio", type=number(), help="gear ratio N of the knee")
+        g.add_argument("--je", type=number("kg m^2"), help="reflected inertia Je of hip and knee [kg m^2] (eq. 1)")
+        g.add_argument("--hip-je", type=number("kg m^2"), help="reflected inertia of the hip [kg m^2]")
+        g.add_argument("--knee-je", type=number("kg m^2"), help="reflected inertia of the knee [kg m^2]")
+        g.add_argument("--mass-scale", type=number(), help="multiply every actuator mass")
+        g.add_argument("--inertia-scale", type=number(), help="multiply Je of hip and knee")
+        g.add_argument("--no-friction", action="store_true", help="no joint friction (tau_f = 0)")
+        g.add_argument("--no-inertia", action="store_true", help="no reflected inertia (Je = 0)")
+
+    @staticmethod
+    def design_params(args: argparse.Namespace) -> dict:
+        """The variant parameters given on the command line."""
+        keys = ("thigh", "shank", "hip_mass", "knee_mass", "ankle_mass", "ratio", "hip_ratio",
+                "knee_ratio", "je", "hip_je", "knee_je", "mass_scale", "inertia_scale")
+        params = {k: getattr(args, k, None) for k in keys}
+        if getattr(args, "no_friction", False):
+            params["friction"] = False
+        if getattr(args, "no_inertia", False):
+            params["inertia"] = False
+        return {k: v for k, v in params.items() if v is not None}
+
+    @classmethod
+    def design_from_args(cls, args: argparse.Namespace):
+        """The LegDesign the design options describe."""
+        from ..design import EXOROBOWALKER
+        from ..variants import apply_params
+
+        d = apply_params(EXOROBOWALKER, cls.design_params(args))
+        name = getattr(args, "name", None)
+        return d.renamed(name) if name else d
+
+    @classmethod
+    def leg_from_args(cls, args: argparse.Namespace, attr: str = "urdf"):
+        """A LegModel from the URDF positional, or from the design options."""
+        from ..exceptions import DesignError
+        from ..model import load_model
+
+        path = getattr(args, attr, None)
+        if path is not None:
+            if cls.design_params(args):
+                raise DesignError("design options: give either a URDF file or design options, not both")
+            return load_model(path)
+        return load_model(cls.design_from_args(args))
+
+    @staticmethod
+    def add_trajectory_options(p: argparse.ArgumentParser) -> None:
+        """Samples, derivative rule and the swing's phase/form."""
+        g = p.add_argument_group("trajectory (default: the paper's swing, physics.md)")
+        g.add_argument("--samples", type=number(integer=True), default=256, help="samples per period n (256)")
+        g.add_argument("--derivative", choices=("analytic", "backward"), default="analytic",
+                       help="analytic derivatives or the paper's backward differences (eqs. 19-20)")
+        g.add_argument("--hip-phase-deg", type=number("deg"), default=180.0, help="hip phase [deg] (180)")
+        g.add_argument("--knee-form", choices=("cosine", "sine"), default="cosine",
+                       help="knee 32.5(1 - cos wt) (default) or 32.5(1 + sin wt)")
+
+    @staticmethod
+    def trajectory_from_args(args: argparse.Namespace):
+        """The trajectory the options describe."""
+        from ..trajectory import PaperSwing
+
+        return PaperSwing(hip_phase_deg=args.hip_phase_deg, knee_form=args.knee_form)
+
+    @staticmethod
+    def add_output(p: argparse.ArgumentParser, *, required: bool = False, help: str = "output file") -> None:
+        """``-o/--output``."""
+        p.add_argument("-o", "--output", required=required, help=help)
+
+    @staticmethod
+    def add_quiet(p: argparse.ArgumentParser) -> None:
+        """``-q/--quiet``: no progress bar."""
+        p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+
+
+def build_parser() -> Parser:
+    """The top-level parser with every available command."""
+    parser = Parser(prog="exopin", description="Actuator design for gait-training exoskeletons "
+                    "(Andrade & Bonato 2021, ExoRoboWalker).")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    sub.required = True
+    for name in COMMANDS:
+        try:
+            mod = importlib.import_module(f"{__name__}.{name}")
+        except ModuleNotFoundError as e:
+            if e.name == f"{__name__}.{name}":
+                continue
+            raise
+        p = mod.add_parser(sub, Common)
+        p.set_defaults(_run=mod.run)
+    return parser
+
+
+def _one_line_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"exopin: warning: {message}", file=sys.stderr)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``exopin`` command."""
+    warnings.showwarning = _one_line_warning
+    warnings.simplefilter("always", ExopinWarning)
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:
+        return int(e.code or 0)
+    try:
+        return int(args._run(args) or 0)
+    except ExopinError as e:
+        msg = str(e).replace("\n", " ")
+        print(f"exopin {args.command}: error: {msg}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"exopin {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

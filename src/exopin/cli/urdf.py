@@ -1,0 +1,33 @@
+"""``exopin urdf``: write the URDF of a design."""
+
+from __future__ import annotations
+
+import sys
+
+
+def add_parser(sub, common):
+    p = sub.add_parser("urdf", help="write the URDF of a design",
+                       description="Render the ExoRoboWalker leg URDF for the given design options.")
+    common.add_design_options(p)
+    p.add_argument("--no-mujoco", action="store_true", help="leave out the <mujoco> compiler element")
+    common.add_output(p, help="URDF file to write (default: standard output)")
+    return p
+
+
+def run(args) -> int:
+    from ..io import check_output_path
+    from ..urdf import render_urdf, write_urdf
+
+    design = common_design(args)
+    if args.output is not None:
+        check_output_path(args.output)
+        write_urdf(design, args.output, mujoco=not args.no_mujoco)
+    else:
+        sys.stdout.write(render_urdf(design, mujoco=not args.no_mujoco))
+    return 0
+
+
+def common_design(args):
+    from . import Common
+
+    return Common.design_from_args(args)

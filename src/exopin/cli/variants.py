@@ -1,0 +1,65 @@
+"""``exopin variants``: write a grid of design variants as URDFs plus index.csv."""
+
+from __future__ import annotations
+
+import argparse
+
+from . import number
+
+
+def _values(unit: str):
+    one = number(unit)
+
+    def parse(text: str):
+        """``a,b,c`` (a list) or ``start:stop:num`` (linear, end points included)."""
+        text = text.strip()
+        if ":" in text:
+            parts = text.split(":")
+            if len(parts) != 3:
+                raise argparse.ArgumentTypeError(f"a range is start:stop:num, got {text!r}")
+            num = number(integer=True)(parts[2])
+            return {"start": one(parts[0]), "stop": one(parts[1]), "num": num}
+        items = [s for s in text.split(",")]
+        if not items or any(not s.strip() for s in items):
+            raise argparse.ArgumentTypeError(f"must be a comma-separated list of numbers, got {text!r}")
+        return [one(s) for s in items]
+
+    return parse
+
+
+GRID_OPTIONS = {"thigh": "m", "shank": "m", "hip_mass": "kg", "knee_mass": "kg", "ankle_mass": "kg",
+                "ratio": "", "hip_ratio": "", "knee_ratio": "", "je": "kg m^2", "hip_je": "kg m^2",
+                "knee_je": "kg m^2", "mass_scale": "", "inertia_scale": "", "length_scale": ""}
+
+
+def add_parser(sub, common):
+    p = sub.add_parser("variants", help="write a grid of design variants",
+                       description="Write one URDF per point of a grid of design parameters "
+                                   "(lists a,b,c or ranges start:stop:num, or a TOML file) and index.csv.")
+    for key, unit in GRID_OPTIONS.items():
+        p.add_argument("--" + key.replace("_", "-"), dest=key, type=_values(unit), metavar="VALUES",
+                       help=f"values of {key}" + (f" [{unit}]" if unit else ""))
+    p.add_argument("--grid", help="TOML file with a [grid] table of parameter lists or {start, stop, num}")
+    p.add_argument("--no-friction", action="store_true", help="every variant without friction")
+    p.add_argument("--no-inertia", action="store_true", help="every variant with Je = 0")
+    p.add_argument("-o", "--output", required=True, help="folder to write the URDFs and index.csv into")
+    common.add_quiet(p)
+    return p
+
+
+def run(args) -> int:
+    from ..exceptions import DesignError
+    from ..variants import parse_grid, read_grid_toml, write_variants
+
+    spec = {k: getattr(args, k) for k in GRID_OPTIONS if getattr(args, k) is not None}
+    grid = read_grid_toml(args.grid) if args.grid else {}
+    grid.update(parse_grid(spec))
+    if args.no_friction:
+        grid["friction"] = [False]
+    if args.no_inertia:
+        grid["inertia"] = [False]
+    if not grid:
+        raise DesignError("grid: give at least one parameter list (e.g. --ratio 30,50,80) or --grid FILE")
+    index = write_variants(grid, args.output, progress=False if args.quiet else None)
+    print(f"wrote {len(index)} URDFs and index.csv to {args.output}")
+    return 0

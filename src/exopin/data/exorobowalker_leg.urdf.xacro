@@ -1,0 +1,1 @@
+../../../urdf/exorobowalker_leg.urdf.xacro

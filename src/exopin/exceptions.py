@@ -1,0 +1,43 @@
+"""Exception hierarchy of exopin.
+
+Every error that a user can cause by bad input is an :class:`ExopinError`;
+the CLI prints its message as one line and exits with status 1.
+"""
+
+from __future__ import annotations
+
+
+class ExopinError(Exception):
+    """Base class of every error exopin raises on purpose."""
+
+
+class DesignError(ExopinError, ValueError):
+    """A design parameter is outside its accepted range."""
+
+
+class FrictionError(DesignError):
+    """A gear ratio is outside the validity domain of the friction law."""
+
+
+class URDFError(ExopinError):
+    """A URDF cannot be read, is unsafe, or lacks what is needed."""
+
+
+class TrajectoryError(ExopinError, ValueError):
+    """A trajectory or its sampling is invalid."""
+
+
+class OutputError(ExopinError, OSError):
+    """An output path cannot be written."""
+
+
+class CatalogError(ExopinError, ValueError):
+    """An actuator catalog entry is invalid."""
+
+
+class IdentificationError(ExopinError):
+    """A log cannot identify the requested parameters."""
+
+
+class ExopinWarning(UserWarning):
+    """A value is accepted but lies outside the range the paper uses."""
