@@ -23,17 +23,23 @@ the two agree to rounding (tests check 1e-9 relative).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
 
-from .design import LegDesign
+from .design import EXOROBOWALKER, LegDesign
 from .model import LegModel, load_model
 from .trajectory import PhaseSamples
 
 CHUNK_ELEMENTS = 4_000_000
 """Largest (designs x frequencies x samples x joints) block evaluated at once."""
+METRIC_BLOCK = 1 << 17
+"""Largest torque block (elements) :meth:`Basis.metric_chunks` holds at once: 1 MiB, so the
+passes of the metric kernel over one block stay in the L2 cache."""
+METRIC_GROUP = 512
+"""Variants whose unit-frequency parts :meth:`Basis.metric_chunks` holds at once."""
 
 
 @dataclass(frozen=True)
@@ -85,6 +91,37 @@ def design_params(design: LegDesign) -> Params:
         pis.append(inertia.toDynamicParameters())
     return Params(np.concatenate(pis)[None], np.array([design.je]),
                   np.array([design.coulomb]), np.array([design.viscous]))
+
+
+@lru_cache(maxsize=8)
+def _template_leg(gravity: float) -> LegModel:
+    """The standard design's URDF loaded once per gravity, and checked against design_params."""
+    base = replace(EXOROBOWALKER, gravity=gravity)
+    leg = load_model(base)
+    if not np.allclose(model_params(leg).inertial, design_params(base).inertial, rtol=1e-13, atol=1e-13):
+        raise AssertionError("URDF template and engine.design_params disagree on body parameters")
+    return leg
+
+
+def kinematic_model(design: LegDesign) -> LegModel:
+    """A model with the design's kinematics, without rendering its URDF.
+
+    Rendering through xacro costs ~10 ms per design; the template's model is
+    loaded once and only the knee joint placement (the thigh length) and the
+    body inertias (:func:`design_params`) change. The armature and friction
+    are the design's. Tests check this against the design's own URDF.
+    """
+    tpl = _template_leg(design.gravity)
+    m = tpl.model.copy()
+    knee = m.getJointId("knee")
+    m.jointPlacements[knee] = pin.SE3(np.eye(3), np.array([0.0, 0.0, -design.thigh]))
+    p = design_params(design)
+    for j in range(1, m.njoints):
+        m.inertias[j] = pin.Inertia.FromDynamicParameters(p.inertial[0, 10 * (j - 1):10 * j])
+    m.armature[:] = p.armature[0]
+    m.friction[:] = p.coulomb[0]
+    m.damping[:] = p.viscous[0]
+    return LegModel(m, tpl.urdf, design.name, design, tpl.joint_names, np.array([a.ratio for a in design.joints]))
 
 
 def kinematics_key(design: LegDesign) -> tuple[float, float, float]:
@@ -139,13 +176,8 @@ class Basis:
 
     @classmethod
     def for_design(cls, design: LegDesign, phase: PhaseSamples) -> Basis:
-        """Basis for a design's kinematics (checks :func:`design_params` against the URDF)."""
-        leg = load_model(design)
-        got = model_params(leg)
-        want = design_params(design)
-        if not np.allclose(got.inertial, want.inertial, rtol=1e-12, atol=1e-12):
-            raise AssertionError("URDF template and engine.design_params disagree on body parameters")
-        return cls(leg, phase)
+        """Basis for a design's kinematics (see :func:`kinematic_model`)."""
+        return cls(kinematic_model(design), phase)
 
     def parts(self, params: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per-variant unit-frequency inertial, Coriolis and gravity torques, each (D, n, nv)."""
@@ -171,6 +203,91 @@ class Basis:
             sl = slice(start, min(start + step, params.count))
             sub = Params(params.inertial[sl], params.armature[sl], params.coulomb[sl], params.viscous[sl])
             yield sl, self.evaluate(sub, w)
+
+    def metric_chunks(self, params: Params, omegas, *, block: int = METRIC_BLOCK,
+                      group: int = METRIC_GROUP):
+        r"""Yield ``(slice, metrics)``: every :data:`~exopin.metrics.METRICS` of a group of variants.
+
+        The fast path of :func:`exopin.sweep.evaluate`; the same numbers as
+        ``period_metrics`` of :meth:`chunks` (to rounding) without materialising
+        the (D, W, n, nv) torques. Per variant the unit-frequency terms are
+        stacked, joint-major, as :math:`X = [A, B, C]` with
+        :math:`A = (Y_M + Y_C)\pi + J_e s_2`, :math:`B = b\,s_1`,
+        :math:`C = Y_G\pi + \tau_c\,\mathrm{sgn}(s_1)`, so that
+        :math:`\tau(\omega) = [\omega^2, \omega, 1]\,X` is one matrix product per
+        block of at most ``block`` elements (cache-sized); the period statistics
+        are reductions over the contiguous sample axis, and the power uses
+        :math:`P = \omega\,(\tau s_1)`. The ideal reference (Je = 0, no friction)
+        depends only on the body parameters, so it is computed once per distinct
+        row of ``params.inertial`` in the group (a design map of ratios x masses
+        has as many ideal pendulums as masses).
+
+        Yields:
+            ``(slice, dict)``: the variants' slice of ``params`` and metric -> (d, W, nv).
+        """
+        from .metrics import METRICS
+
+        w = np.asarray(omegas, dtype=float)
+        ph = self.phase
+        n, nv = ph.q.shape
+        W, per_w = len(w), n * nv
+        p = self.ym.shape[2]
+        ymc = np.ascontiguousarray((self.ym + self.yc).transpose(2, 1, 0).reshape(p, per_w))
+        yg = np.ascontiguousarray(self.yg.transpose(2, 1, 0).reshape(p, per_w))
+        s1 = np.ascontiguousarray(ph.s1.T)  # (nv, n)
+        s2 = np.ascontiguousarray(ph.s2.T).reshape(per_w)
+        sgn = np.sign(s1).reshape(per_w)
+        vand = np.stack([w * w, w, np.ones_like(w)], axis=1)  # (W, 3): tau = [w^2, w, 1] X
+        vand_ideal = np.ascontiguousarray(vand[:, [0, 2]])
+        if W * per_w <= block:
+            wstep, dstep = W, max(1, block // (W * per_w))
+        else:
+            wstep, dstep = max(1, block // per_w), 1
+        wv = w[None, :, None]
+
+        def blocks(count):
+            for d0 in range(0, count, dstep):
+                for w0 in range(0, W, wstep):
+                    yield slice(d0, min(d0 + dstep, count)), slice(w0, min(w0 + wstep, W))
+
+        for start in range(0, params.count, group):
+            sl = slice(start, min(start + group, params.count))
+            pi = params.inertial[sl]
+            d = pi.shape[0]
+            dyn = pi @ ymc  # (d, nv*n), joint-major
+            grav = pi @ yg
+            # ideal pendulum of each distinct body-parameter row
+            uniq, inv = np.unique(pi, axis=0, return_inverse=True)
+            inv = np.asarray(inv).reshape(-1)
+            xi = np.stack([uniq @ ymc, uniq @ yg], axis=1)  # (u, 2, nv*n)
+            ideal_p2p = np.empty((len(uniq), W, nv))
+            for ds, ws in blocks(len(uniq)):
+                t = np.matmul(vand_ideal[ws], xi[ds]).reshape(ds.stop - ds.start, -1, nv, n)
+                ideal_p2p[ds, ws] = t.max(axis=-1) - t.min(axis=-1)
+            arm = np.repeat(params.armature[sl], n, axis=1)  # joint-major, like dyn
+            x = np.stack([dyn + arm * s2,
+                          np.repeat(params.viscous[sl], n, axis=1) * s1.reshape(per_w),
+                          grav + np.repeat(params.coulomb[sl], n, axis=1) * sgn], axis=1)  # (d, 3, nv*n)
+            out = {m: np.empty((d, W, nv)) for m in METRICS}
+            for ds, ws in blocks(d):
+                t = np.matmul(vand[ws], x[ds]).reshape(ds.stop - ds.start, -1, nv, n)
+                tmax, tmin = t.max(axis=-1), t.min(axis=-1)
+                tsq = np.einsum("...k,...k->...", t, t)
+                np.multiply(t, s1, out=t)  # P / omega
+                pmax, pmin, psum = t.max(axis=-1), t.min(axis=-1), t.sum(axis=-1)
+                psq = np.einsum("...k,...k->...", t, t)
+                pabs = np.abs(t, out=t).sum(axis=-1)
+                ww = wv[:, ws]
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    out["magnitude_db"][ds, ws] = 20.0 * np.log10((tmax - tmin) / ideal_p2p[inv[ds], ws])
+                out["torque_rms"][ds, ws] = np.sqrt(tsq / n)
+                out["torque_peak"][ds, ws] = np.maximum(tmax, -tmin)
+                out["torque_p2p"][ds, ws] = tmax - tmin
+                out["power_rms"][ds, ws] = ww * np.sqrt(psq / n)
+                out["power_peak"][ds, ws] = ww * np.maximum(pmax, -pmin)
+                out["power_mean_abs"][ds, ws] = ww * (pabs / n)
+                out["power_mean"][ds, ws] = ww * (psum / n)
+            yield sl, out
 
 
 def evaluate_parts(phase: PhaseSamples, params: Params, inertial, coriolis, gravity, w) -> Batch:

@@ -101,3 +101,31 @@ def refine_minimum(f, grid: np.ndarray, values: np.ndarray) -> float:
                           method="bounded", options={"xatol": 1e-10})
     x = float(math.exp(res.x))
     return x if f(x) <= values[i] else float(grid[i])
+
+
+def grid_minimum(x: np.ndarray, y: np.ndarray, *, log: bool = True) -> np.ndarray:
+    """Abscissa of the smallest value of each curve, refined by a parabola through 3 points.
+
+    Args:
+        x: grid, shape (W,), increasing (e.g. frequencies).
+        y: values, shape (..., W, nv) with the grid on axis -2.
+        log: fit the parabola in ``log x`` (for log-spaced grids).
+
+    Returns:
+        Array (..., nv); NaN where the minimum lies on the grid's edge (no interior minimum).
+    """
+    y = np.asarray(y, dtype=float)
+    u = np.log(x) if log else np.asarray(x, dtype=float)
+    i = np.nanargmin(np.where(np.isnan(y), np.inf, y), axis=-2)
+    inner = (i > 0) & (i < len(x) - 1)
+    ic = np.clip(i, 1, len(x) - 2)
+    take = lambda k: np.take_along_axis(y, (ic + k)[..., None, :], axis=-2)[..., 0, :]  # noqa: E731
+    y0, y1, y2 = take(-1), take(0), take(1)
+    u0, u1, u2 = u[ic - 1], u[ic], u[ic + 1]
+    den = (u1 - u0) * (y1 - y2) - (u1 - u2) * (y1 - y0)
+    num = (u1 - u0) ** 2 * (y1 - y2) - (u1 - u2) ** 2 * (y1 - y0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        um = u1 - 0.5 * num / den
+    um = np.where(np.isfinite(um) & (um >= u0) & (um <= u2), um, u1)
+    out = np.exp(um) if log else um
+    return np.where(inner, out, np.nan)

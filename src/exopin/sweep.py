@@ -26,7 +26,7 @@ from .metrics import METRICS, period_metrics, refine_minimum
 from .model import JOINT_ROLES, LegModel, load_model
 from .trajectory import DEFAULT_SAMPLES, PaperSwing, check_omega, check_samples
 
-ENGINES = ("regressor", "reference")
+ENGINES = ("regressor", "reference", "parallel")
 DEFAULT_OMEGA = (0.1, 10.0, 200)
 """Default frequency grid: 0.1 ... 10 rad/s, 200 points (the paper's range)."""
 
@@ -121,7 +121,7 @@ class SweepResult:
 
 def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMPLES,
              derivative: str = "analytic", engine: str = "regressor",
-             progress: bool | None = None) -> SweepResult:
+             progress: bool | None = None, db_reference=None) -> SweepResult:
     """Compute every metric of every design at every frequency.
 
     Args:
@@ -132,6 +132,10 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
         derivative: ``"analytic"`` or ``"backward"`` (eqs. 19-20).
         engine: ``"regressor"`` (batched) or ``"reference"`` (per-sample RNEA).
         progress: show a progress bar (None: only on a terminal).
+        db_reference: the ideal pendulum that eq. 18 divides by. None (default):
+            each design's own ideal (same masses and lengths, eq. 14). A design
+            or model: that design's ideal for every design (the paper's figures
+            compare every case with the standard ExoRoboWalker's ideal pendulum).
     """
     _check_engine(engine)
     w = omega_grid(*DEFAULT_OMEGA) if omegas is None else np.asarray(
@@ -178,6 +182,14 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
                     out[m][i, j] = met[m]
                 bar.update(1)
         bar.close()
+    elif engine == "parallel":  # rneaInParallel, one ModelPool per design (exopin.parallel)
+        from .engine import kinematic_model
+        from .parallel import evaluate_models
+
+        bar = tqdm(total=len(resolved), desc="sweep (parallel)", unit="design", disable=disable)
+        legs = (it if isinstance(it, LegModel) else kinematic_model(it) for _, it in resolved)
+        store(list(range(len(resolved))), evaluate_models(legs, phase, w, progress=bar.update))
+        bar.close()
     else:
         groups: dict[object, list[int]] = {}
         for i, (_, it) in enumerate(resolved):
@@ -192,11 +204,32 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
             else:
                 basis = Basis(first, phase)
                 params = model_params(first)
-            for sl, batch in basis.chunks(params, w):
-                store(idx[sl], period_metrics(batch.total, batch.ideal, batch.qd))
+            for sl, met in basis.metric_chunks(params, w):
+                store(idx[sl], met)
                 bar.update(sl.stop - sl.start)
         bar.close()
+    if db_reference is not None:
+        ref_p2p = reference_p2p(db_reference, w, phase_trajectory=traj, samples=n, derivative=derivative)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out["magnitude_db"] = 20.0 * np.log10(out["torque_p2p"] / ref_p2p[None])
     return SweepResult(tuple(nm for nm, _ in pairs), w, joint_labels(nv, joint_names), out)
+
+
+def ideal_of(item: LegDesign | LegModel | str | os.PathLike) -> LegDesign | LegModel:
+    """The ideal pendulum (Je = 0, no friction) of a design, model or URDF path."""
+    if isinstance(item, LegDesign):
+        return item.ideal()
+    leg = item if isinstance(item, LegModel) else load_model(item)
+    return leg.ideal()
+
+
+def reference_p2p(reference, omegas, *, phase_trajectory=None, samples: int = DEFAULT_SAMPLES,
+                  derivative: str = "analytic") -> np.ndarray:
+    """Peak-to-peak torque (W, nv) of ``reference``'s ideal pendulum: the denominator of eq. 18."""
+    ideal = ideal_of(reference)
+    res = evaluate({"reference": ideal}, omegas, trajectory=phase_trajectory, samples=samples,
+                   derivative=derivative, progress=False)
+    return res.values["torque_p2p"][0]
 
 
 def sweep(items, omegas=None, **kwargs) -> pd.DataFrame:
@@ -206,13 +239,14 @@ def sweep(items, omegas=None, **kwargs) -> pd.DataFrame:
 
 def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db",
                       reference: bool = False, trajectory=None, samples: int = DEFAULT_SAMPLES,
-                      derivative: str = "analytic", grid=None) -> np.ndarray:
+                      derivative: str = "analytic", grid=None, db_reference=None) -> np.ndarray:
     """Frequency [rad/s] per joint where ``metric`` is smallest over ``grid``, refined.
 
     With ``reference=True`` the metric is the ideal pendulum's torque amplitude
     (``p2p(tau_hat)``): the frequency markers w_hat of the paper's figures.
     Otherwise it is the design's ``metric`` (e.g. ``magnitude_db``, Fig. 7).
     A minimum on the grid's edge is returned as that edge (no interior minimum).
+    ``db_reference`` is the ideal pendulum eq. 18 divides by (see :func:`evaluate`).
     """
     traj = PaperSwing() if trajectory is None else trajectory
     g = omega_grid(0.1, 10.0, 400, spacing="log") if grid is None else np.asarray(grid, float)
@@ -222,14 +256,26 @@ def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db
     else:
         basis, params = Basis(item, phase), model_params(item)
     parts = basis.parts(params)
+    ref_parts = None
+    if db_reference is not None and metric == "magnitude_db" and not reference:
+        ideal = ideal_of(db_reference)
+        if isinstance(ideal, LegDesign):
+            rb, rp = Basis.for_design(ideal, phase), design_params(ideal)
+        else:
+            rb, rp = Basis(ideal, phase), model_params(ideal)
+        ref_parts = (rp, rb.parts(rp))
 
     def values(ws) -> np.ndarray:
         from .engine import evaluate_parts
-        from .metrics import p2p
+        from .metrics import magnitude_db, p2p
 
-        b = evaluate_parts(phase, params, *parts, np.atleast_1d(np.asarray(ws, float)))
+        w_ = np.atleast_1d(np.asarray(ws, float))
+        b = evaluate_parts(phase, params, *parts, w_)
         if reference:
             return p2p(b.ideal)[0]
+        if ref_parts is not None:
+            rb_ = evaluate_parts(phase, ref_parts[0], *ref_parts[1], w_)
+            return magnitude_db(b.total, rb_.ideal)[0]
         return period_metrics(b.total, b.ideal, b.qd)[metric][0]
 
     table = values(g)  # (W, nv)
@@ -247,10 +293,6 @@ def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db
 def frequency_markers(design: LegDesign, **kwargs) -> np.ndarray:
     """The figures' markers w_hat_1n, w_hat_2n [rad/s]: minimum torque amplitude of the ideal pendulum."""
     return minimum_frequency(design.ideal(), reference=True, **kwargs)
-
-
-def _isfinite(x: float) -> bool:
-    return math.isfinite(x)
 
 
 def swing_frame(leg: LegModel, samples, *, parts: bool = False) -> pd.DataFrame:

@@ -1,0 +1,40 @@
+"""``exopin reproduce``: regenerate the paper's Figs. 4-10, the claims table and the report."""
+
+from __future__ import annotations
+
+
+def add_parser(sub, common):
+    p = sub.add_parser("reproduce", help="regenerate the paper's study (Figs. 4-10, claims, report)",
+                       description="Compute and plot the paper's Figs. 4-10, write each curve as CSV, "
+                                   "check the paper's claims and write report.html / report.md.")
+    p.add_argument("-o", "--output", required=True, metavar="OUTDIR", help="folder to write into")
+    common.add_design_options(p)
+    common.add_trajectory_options(p)
+    p.add_argument("--n-omega", type=common.number(integer=True), default=200, help="frequencies (200)")
+    p.add_argument("--torque-stat", choices=("rms", "peak", "p2p"), default="rms",
+                   help="statistic of the torque panels (rms)")
+    p.add_argument("--power-stat", choices=("rms", "peak", "mean_abs", "mean"), default="rms",
+                   help="statistic of the power panels (rms)")
+    p.add_argument("--engine", choices=("regressor", "reference"), default="regressor", help="dynamics engine")
+    p.add_argument("--no-sensitivity", action="store_true", help="skip the mass and phase sensitivity tables")
+    common.add_quiet(p)
+    return p
+
+
+def run(args) -> int:
+    from ..io import check_output_dir
+    from ..paper import StudyConfig, reproduce
+    from ..sweep import omega_grid
+    from ..trajectory import check_samples
+
+    from . import Common
+
+    check_output_dir(args.output, create=False)
+    cfg = StudyConfig(base=Common.design_from_args(args), trajectory=Common.trajectory_from_args(args),
+                      samples=check_samples(args.samples), omegas=omega_grid(0.1, 10.0, args.n_omega),
+                      derivative=args.derivative, torque_metric=f"torque_{args.torque_stat}",
+                      power_metric=f"power_{args.power_stat}", engine=args.engine)
+    paths = reproduce(args.output, config=cfg, sensitivity=not args.no_sensitivity,
+                      progress=False if args.quiet else None)
+    print(f"wrote {len(paths)} files to {args.output} (open {paths['report.html']})")
+    return 0

@@ -1,0 +1,141 @@
+"""``exopin view``: the swing as a meshcat animation, actuators coloured by load.
+
+``-o PAGE.html`` writes one self-contained page (the three.js viewer inlined,
+no network needed to open it); ``--serve`` starts the live meshcat viewer on
+127.0.0.1, prints its URL and keeps it up until Ctrl-C (or ``--duration``),
+then stops the server.
+"""
+
+from __future__ import annotations
+
+MAX_DESIGNS = 6
+
+
+def add_parser(sub, common):
+    p = sub.add_parser("view", help="animate the swing in meshcat (HTML page or live viewer)",
+                       description="Animate one period of the swing at frequency omega with Pinocchio's "
+                                   "meshcat viewer, each actuator coloured by |tau| relative to its peak; "
+                                   "--compare puts other designs side by side.")
+    common.add_design_options(p, urdf_positional=True)
+    p.add_argument("--compare", metavar="URDF", nargs="+", action="extend", default=[],
+                   help="URDF files of designs to show beside the first (e.g. two more for Fig. 10)")
+    p.add_argument("--label", metavar="TEXT", action="append", default=[],
+                   help="label of each design in order (default: the design names); repeat per design")
+    p.add_argument("--omega", type=common.number("rad/s"), help="leg-oscillation frequency [rad/s] "
+                   "(required unless --trajectory gives it)")
+    p.add_argument("--trajectory", help="CSV of one period: t, q_hip, q_knee [s, rad]")
+    p.add_argument("--rule", choices=("spectral", "spline", "backward"), default="spectral",
+                   help="derivative rule of a --trajectory CSV (spectral)")
+    common.add_trajectory_options(p)
+    g = p.add_argument_group("display")
+    g.add_argument("--torque", choices=("total", "ideal"), default="total",
+                   help="torque that colours the actuators: eq. 3 (total) or the ideal reference")
+    g.add_argument("--shared-scale", action="store_true",
+                   help="colour every design relative to the largest peak shown (default: its own peak)")
+    g.add_argument("--grow", type=common.number(), default=0.0,
+                   help="also scale each housing up to 1+GROW at its peak (0: colour only)")
+    g.add_argument("--once", action="store_true", help="play once instead of looping")
+    out = p.add_argument_group("output")
+    out.add_argument("-o", "--output", help="HTML page to write (self-contained)")
+    out.add_argument("--serve", action="store_true",
+                     help="instead, start the live viewer on 127.0.0.1 and print its URL")
+    out.add_argument("--duration", type=common.number("s"),
+                     help="with --serve: stop after this many seconds (default: at Ctrl-C)")
+    out.add_argument("--open", action="store_true", help="with --serve: open the URL in a web browser")
+    out.add_argument("--start-timeout", type=common.number("s"), default=20.0,
+                     help="with --serve: seconds to wait for the meshcat server to start (20)")
+    return p
+
+
+def _check_options(args) -> None:
+    import math
+
+    from ..exceptions import DesignError, OutputError
+    from ..io import check_output_path
+
+    if args.serve and args.output is not None:
+        raise OutputError("output: give either -o PAGE.html or --serve, not both")
+    if not args.serve and args.output is None:
+        raise OutputError("output: give -o PAGE.html to write a page, or --serve for the live viewer")
+    if args.output is not None:
+        check_output_path(args.output)
+    if args.duration is not None and not (math.isfinite(args.duration) and args.duration >= 0):
+        raise DesignError(f"duration: must be a finite number >= 0 s, got {args.duration!r}")
+    if not (math.isfinite(args.start_timeout) and 0 < args.start_timeout <= 600):
+        raise DesignError(f"start-timeout: must be a number in (0, 600] s, got {args.start_timeout!r}")
+    if 1 + len(args.compare) > MAX_DESIGNS:
+        raise DesignError(f"compare: at most {MAX_DESIGNS - 1} other designs, got {len(args.compare)}")
+    if len(args.label) > 1 + len(args.compare):
+        raise DesignError(f"label: {len(args.label)} labels for {1 + len(args.compare)} designs")
+
+
+def _samples(args):
+    from ..exceptions import TrajectoryError
+    from ..trajectory import SampledTrajectory, check_omega
+
+    from . import Common
+
+    if args.trajectory:
+        traj = SampledTrajectory.from_csv(args.trajectory, rule=args.rule)
+        omega = check_omega(args.omega) if args.omega is not None else None
+        return traj.sample(omega)
+    if args.omega is None:
+        raise TrajectoryError("omega: required (a finite number in (0, 10000] rad/s), e.g. --omega 4")
+    return Common.trajectory_from_args(args).sample(args.omega, args.samples, args.derivative)
+
+
+def swings_from_args(args):
+    """The :class:`~exopin.viz.LegSwing` of each design the options name."""
+    from ..dynamics import inverse_dynamics
+    from ..model import load_model
+    from ..viz import LegSwing
+
+    from . import Common
+
+    legs = [Common.leg_from_args(args)] + [load_model(path) for path in args.compare]
+    samples = _samples(args)
+    out = []
+    for i, leg in enumerate(legs):
+        if samples.q.shape[1] == 2:
+            leg.require_leg()
+        torques = inverse_dynamics(leg, samples)
+        tau = torques.total if args.torque == "total" else torques.ideal
+        label = args.label[i] if i < len(args.label) else None
+        out.append(LegSwing.from_samples(leg, samples, tau, label=label))
+    return out
+
+
+def run(args) -> int:
+    import signal
+    import sys
+
+    from .. import viz
+
+    _check_options(args)
+    swings = swings_from_args(args)
+    options = {"normalize": "shared" if args.shared_scale else "own", "grow": args.grow,
+               "loop": not args.once}
+    if not args.serve:
+        viz.write_swing_html(args.output, swings, **options)
+        return 0
+
+    def _terminate(signum, frame):  # SIGTERM: leave through the same cleanup as Ctrl-C
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        with viz.MeshcatServer(start_timeout=args.start_timeout) as server:
+            vis = server.visualizer()
+            viz.add_swing(vis, swings, **options)
+            print(server.web_url, flush=True)
+            print(f"exopin view: live viewer at {server.web_url} (Ctrl-C to stop)", file=sys.stderr,
+                  flush=True)
+            if args.open:
+                vis.open()
+            try:
+                server.serve(args.duration)
+            except KeyboardInterrupt:
+                print("exopin view: stopped", file=sys.stderr, flush=True)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    return 0

@@ -1,0 +1,92 @@
+"""One plotter for every figure of the paper (PNG and SVG, deterministic bytes)."""
+
+from __future__ import annotations
+
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .figures import FigureSpec  # noqa: E402
+from .study import FigureData, StudyConfig  # noqa: E402
+
+LABELS = {
+    "magnitude_db": "Magnitude torque [dB]",
+    "torque_rms": "Joint torque, RMS [N m]",
+    "torque_peak": "Joint torque, peak |tau| [N m]",
+    "torque_p2p": "Joint torque, peak-to-peak [N m]",
+    "power_rms": "Mechanical power, RMS [W]",
+    "power_peak": "Mechanical power, peak |P| [W]",
+    "power_mean_abs": "Mechanical power, mean |P| [W]",
+    "power_mean": "Mechanical power, mean P [W]",
+}
+JOINT_TITLES = {"hip": "hip", "knee": "knee"}
+SAVE_METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
+
+
+def _style() -> dict:
+    return {"svg.hashsalt": "exopin", "figure.dpi": 100, "font.size": 9, "axes.grid": True,
+            "grid.alpha": 0.3, "svg.fonttype": "none"}
+
+
+def draw(data: FigureData, config: StudyConfig) -> plt.Figure:
+    """Draw a figure in the paper's panel layout."""
+    spec: FigureSpec = data.spec
+    with plt.rc_context(_style()):
+        if spec.kind == "minfreq":
+            return _draw_minfreq(data)
+        rows = len(spec.panels) // 2
+        fig, axes = plt.subplots(rows, 2, figsize=(10, 3.3 * rows + 0.6), squeeze=False)
+        w = data.result.omegas
+        for ax, panel in zip(axes.flat, spec.panels):
+            metric = config.metric_of(panel.quantity)
+            for i, case in enumerate(spec.cases):
+                ax.plot(w, data.curve(i, metric, panel.joint), color=case.color, lw=1.6, label=case.label)
+            jm = 0 if panel.joint == "hip" else 1
+            sym = r"$\hat\omega_{1n}$" if jm == 0 else r"$\hat\omega_{2n}$"
+            ax.axvline(data.markers[jm], color="0.35", ls="--", lw=1.0,
+                       label=f"{sym} = {data.markers[jm]:.2f} rad/s")
+            ax.set_xlabel(r"$\omega$ [rad/s]")
+            ax.set_ylabel(LABELS[metric])
+            ax.set_title(f"({panel.letter}) {JOINT_TITLES[panel.joint]}", loc="left")
+            ax.set_xlim(w[0], w[-1])
+            if panel.quantity == "db":
+                ax.axhline(0.0, color="0.6", lw=0.8)
+        axes.flat[0].legend(fontsize=7.5, loc="best")
+        if len(spec.panels) > 2:
+            axes.flat[1].legend(fontsize=7.5, loc="best")
+        fig.suptitle(f"Fig. {spec.number}. {spec.title}", fontsize=11)
+        fig.tight_layout()
+        return fig
+
+
+def _draw_minfreq(data: FigureData) -> plt.Figure:
+    spec = data.spec
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.0))
+    r = np.asarray(spec.factors)
+    for j, (ax, joint) in enumerate(zip(axes, ("hip", "knee"))):
+        for case in spec.cases:
+            y = data.minfreq[case.label][:, j]
+            if np.all(np.isnan(y)):
+                continue  # no minimum in the band: not shown (the paper omits N on the hip)
+            ax.plot(r, y, ls="-", lw=0.8, marker=case.marker, color=case.color, label=case.label)
+        sym = r"$\hat\omega_{1n}$" if j == 0 else r"$\hat\omega_{2n}$"
+        ax.axhline(data.markers[j], color="0.35", ls="--", lw=1.0, label=f"{sym} = {data.markers[j]:.2f} rad/s")
+        ax.set_xlabel("factor R")
+        ax.set_ylabel(r"$\omega$ of minimum magnitude torque [rad/s]")
+        ax.set_title(f"({'ab'[j]}) {joint}", loc="left")
+        ax.legend(fontsize=7.5)
+    fig.suptitle(f"Fig. {spec.number}. {spec.title}", fontsize=11)
+    fig.tight_layout()
+    return fig
+
+
+def figure_bytes(fig: plt.Figure, fmt: str) -> bytes:
+    """Render to PNG or SVG bytes with fixed metadata (same data -> same bytes)."""
+    buf = io.BytesIO()
+    with plt.rc_context(_style()):
+        fig.savefig(buf, format=fmt, metadata=SAVE_METADATA[fmt])
+    return buf.getvalue()

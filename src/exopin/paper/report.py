@@ -1,0 +1,91 @@
+"""The reproduction report: the same content as Markdown and as HTML.
+
+A report is a list of blocks (headings, paragraphs, tables, figures);
+:func:`to_markdown` and :func:`to_html` render it. The HTML is one
+self-contained page apart from the figure files beside it (no external URL).
+"""
+
+from __future__ import annotations
+
+import html
+from dataclasses import dataclass
+
+import pandas as pd
+
+
+@dataclass(frozen=True)
+class Block:
+    """One block: ``kind`` is heading, text, table, figure or list."""
+
+    kind: str
+    content: object
+    level: int = 2
+    caption: str = ""
+
+
+def _cell(v) -> str:
+    if isinstance(v, bool):
+        return "yes" if v else "**no**"
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def to_markdown(title: str, blocks: list[Block]) -> str:
+    """Render blocks as Markdown."""
+    out = [f"# {title}", ""]
+    for b in blocks:
+        if b.kind == "heading":
+            out += ["#" * b.level + " " + str(b.content), ""]
+        elif b.kind == "text":
+            out += [str(b.content), ""]
+        elif b.kind == "list":
+            out += [f"- {item}" for item in b.content] + [""]
+        elif b.kind == "table":
+            df: pd.DataFrame = b.content
+            out.append("| " + " | ".join(map(str, df.columns)) + " |")
+            out.append("|" + "---|" * len(df.columns))
+            for row in df.itertuples(index=False):
+                out.append("| " + " | ".join(_cell(v).replace("|", "/") for v in row) + " |")
+            out.append("")
+        elif b.kind == "figure":
+            out += [f"![{b.caption}]({b.content})", "", f"*{b.caption}*", ""]
+    return "\n".join(out).rstrip() + "\n"
+
+
+CSS = """body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
+table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #bbb;padding:3px 6px;
+vertical-align:top}th{background:#eee}img{max-width:100%}.no{color:#b00;font-weight:bold}
+.yes{color:#070}figcaption{font-style:italic;margin-bottom:2em}"""
+
+
+def to_html(title: str, blocks: list[Block]) -> str:
+    """Render blocks as one HTML page (figures referenced by relative file name)."""
+    e = html.escape
+    out = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">', f"<title>{e(title)}</title>",
+           f"<style>{CSS}</style></head><body>", f"<h1>{e(title)}</h1>"]
+    for b in blocks:
+        if b.kind == "heading":
+            out.append(f"<h{b.level}>{e(str(b.content))}</h{b.level}>")
+        elif b.kind == "text":
+            out.append(f"<p>{e(str(b.content))}</p>")
+        elif b.kind == "list":
+            out.append("<ul>" + "".join(f"<li>{e(str(i))}</li>" for i in b.content) + "</ul>")
+        elif b.kind == "table":
+            df = b.content
+            head = "".join(f"<th>{e(str(c))}</th>" for c in df.columns)
+            rows = []
+            for row in df.itertuples(index=False):
+                cells = []
+                for v in row:
+                    if isinstance(v, bool):
+                        cells.append(f'<td class="{"yes" if v else "no"}">{"yes" if v else "no"}</td>')
+                    else:
+                        cells.append(f"<td>{e(_cell(v))}</td>")
+                rows.append("<tr>" + "".join(cells) + "</tr>")
+            out.append(f"<table><tr>{head}</tr>{''.join(rows)}</table>")
+        elif b.kind == "figure":
+            out.append(f'<figure><img src="{e(str(b.content))}" alt="{e(b.caption)}">'
+                       f"<figcaption>{e(b.caption)}</figcaption></figure>")
+    out.append("</body></html>")
+    return "\n".join(out) + "\n"

@@ -1,0 +1,130 @@
+"""Shared fixtures of the exopin test suite.
+
+* ``rng``: a seeded numpy Generator (one fresh, reproducible stream per test).
+* ``random_design(rng, ...)``: a random but valid LegDesign (lengths, masses,
+  ratios in the paper's 30...200, Je from eq. 1 or given directly, friction on
+  or off per joint, sometimes another gravity).
+* ``random_states(rng, n)``: random joint states (q, qd, qdd).
+* ``foreign_urdf``: example-robot-data's ``double_pendulum_simple.urdf``,
+  located through the example_robot_data package.
+* ``closed_form``: the independent oracle of tests/test_closed_form.py.
+
+The tests folder is put on ``sys.path`` so that test modules can import the
+oracle (``import test_closed_form as cf``) under any pytest import mode.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+TESTS = Path(__file__).resolve().parent
+if str(TESTS) not in sys.path:
+    sys.path.insert(0, str(TESTS))
+
+SEED = 20210516
+"""Seed of every random stream of the suite."""
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    """A seeded numpy Generator (the same numbers on every run)."""
+    return np.random.default_rng(SEED)
+
+
+def random_design(rng: np.random.Generator, name: str = "rand", *, thigh: float | None = None,
+                  shank: float | None = None, friction: bool | None = None,
+                  je_direct: bool | None = None, gravity: bool = False):
+    """A random valid design (imports exopin lazily so collection stays light)."""
+    from exopin.design import Actuator, LegDesign
+
+    def joint(role: str) -> Actuator:
+        ratio = float(rng.uniform(30.0, 200.0))
+        direct = bool(rng.integers(2)) if je_direct is None else je_direct
+        je = float(rng.uniform(0.0, 2.0)) if direct else None
+        fr = bool(rng.random() < 0.8) if friction is None else friction
+        return Actuator(name=role, mass=float(rng.uniform(0.2, 5.0)), ratio=ratio, je=je, friction=fr)
+
+    return LegDesign(
+        thigh=float(rng.uniform(0.2, 0.8)) if thigh is None else thigh,
+        shank=float(rng.uniform(0.2, 0.8)) if shank is None else shank,
+        hip=joint("hip"), knee=joint("knee"),
+        ankle=Actuator(name="ankle", mass=float(rng.uniform(0.2, 5.0)),
+                       ratio=float(rng.uniform(30.0, 200.0))),
+        name=name,
+        gravity=float(rng.uniform(1.0, 20.0)) if gravity else 9.81,
+    )
+
+
+def random_states(rng: np.random.Generator, n: int):
+    """``n`` random joint states: q in [-pi, pi], qd in [-10, 10], qdd in [-100, 100]."""
+    q = rng.uniform(-np.pi, np.pi, (n, 2))
+    qd = rng.uniform(-10.0, 10.0, (n, 2))
+    qdd = rng.uniform(-100.0, 100.0, (n, 2))
+    return q, qd, qdd
+
+
+def leg_params(design):
+    """The oracle's parameter record of a design (read from the design's fields)."""
+    import test_closed_form as cf
+
+    return cf.Leg(l1=design.thigh, l2=design.shank, m1=design.knee.mass, m2=design.ankle.mass,
+                  je1=design.je[0], je2=design.je[1], tc1=design.coulomb[0], tc2=design.coulomb[1],
+                  b1=design.viscous[0], b2=design.viscous[1], g=design.gravity)
+
+
+def rel_err(got, want, axis=None) -> float:
+    """``max|got - want| / max|want|`` (over ``axis``; the largest ratio if several)."""
+    got, want = np.asarray(got, float), np.asarray(want, float)
+    num = np.max(np.abs(got - want), axis=axis)
+    den = np.max(np.abs(want), axis=axis)
+    return float(np.max(num / den))
+
+
+@pytest.fixture
+def design_factory():
+    """``random_design`` as a fixture."""
+    return random_design
+
+
+@pytest.fixture(scope="session")
+def foreign_urdf() -> Path:
+    """Path of example-robot-data's double_pendulum_simple.urdf (found through the package)."""
+    from example_robot_data import getModelPath
+    from example_robot_data.robots_loader import DoublePendulumSimpleLoader as Loader
+
+    rel = os.path.join(Loader.path, Loader.urdf_subpath, Loader.urdf_filename)
+    path = Path(getModelPath(rel)) / rel
+    assert path.is_file(), path
+    return path
+
+
+@pytest.fixture(scope="session")
+def exopin_exe() -> str:
+    """The ``exopin`` console script of the interpreter running the tests."""
+    exe = Path(sys.executable).with_name("exopin")
+    assert exe.is_file(), f"exopin console script not found beside {sys.executable}"
+    return str(exe)
+
+
+def run_exopin(exe: str, *args: str, cwd: str | os.PathLike | None = None) -> subprocess.CompletedProcess:
+    """Run the exopin executable, capturing bytes."""
+    env = dict(os.environ)
+    env.pop("PYTHONWARNINGS", None)
+    return subprocess.run([exe, *args], cwd=cwd, capture_output=True, timeout=120, env=env)
+
+
+@pytest.fixture
+def no_warnings():
+    """Turn every ExopinWarning into an error inside the test."""
+    from exopin.exceptions import ExopinWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ExopinWarning)
+        yield
