@@ -255,6 +255,19 @@ def sample_times(w, n):
     return (2 * math.pi / w) * np.arange(n) / n
 
 
+def swing_samples(w, n):
+    """The swing at t_k = k T / n with the exact zeros of the velocities (so sgn(0) = 0 holds there).
+
+    qd_knee ~ sin(2 pi k / n) vanishes exactly when 2k/n is an integer; qd_hip ~ cos(2 pi k / n + pi)
+    when 4k/n is an odd integer. Floating-point sin/cos leave ~1e-16 there instead.
+    """
+    k = np.arange(n)
+    q, qd, qdd = swing(sample_times(w, n), w)
+    qd[(2 * k) % n == 0, 1] = 0.0
+    qd[((4 * k) % n == 0) & ((4 * k // n) % 2 == 1), 0] = 0.0
+    return q, qd, qdd
+
+
 def random_leg(rng, friction=True) -> Leg:
     """A random parameter set for the oracle's self-tests."""
     n1, n2 = rng.uniform(30, 200, 2)

@@ -23,6 +23,7 @@ the two agree to rounding (tests check 1e-9 relative).
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
@@ -40,6 +41,11 @@ METRIC_BLOCK = 1 << 17
 passes of the metric kernel over one block stay in the L2 cache."""
 METRIC_GROUP = 512
 """Variants whose unit-frequency parts :meth:`Basis.metric_chunks` holds at once."""
+BASIS_CACHE_SIZE = 64
+"""Regressor bases :meth:`Basis.for_design` keeps (least recently used dropped)."""
+BASIS_CACHE_MAX_ELEMENTS = 1_000_000
+"""Larger bases (samples x joints x parameters x 3) are not cached."""
+_BASIS_CACHE: OrderedDict = OrderedDict()
 
 
 @dataclass(frozen=True)
@@ -176,8 +182,33 @@ class Basis:
 
     @classmethod
     def for_design(cls, design: LegDesign, phase: PhaseSamples) -> Basis:
-        """Basis for a design's kinematics (see :func:`kinematic_model`)."""
-        return cls(kinematic_model(design), phase)
+        """Basis for a design's kinematics (see :func:`kinematic_model`).
+
+        The regressors depend only on the kinematics and the phase samples, so
+        they are cached (:data:`BASIS_CACHE_SIZE` entries, small bases only) and
+        shared, read-only, by every design with the same :func:`kinematics_key`
+        along the same samples; ``leg`` is always the design's own model.
+        """
+        leg = kinematic_model(design)
+        n, nv = phase.q.shape
+        if n * nv * 10 * (leg.model.njoints - 1) * 3 > BASIS_CACHE_MAX_ELEMENTS:
+            return cls(leg, phase)
+        key = (kinematics_key(design), phase.q.shape, hash(phase.q.tobytes()), hash(phase.s1.tobytes()),
+               hash(phase.s2.tobytes()))
+        hit = _BASIS_CACHE.get(key)
+        if hit is not None and all(np.array_equal(a, b) for a, b in zip(hit[0], (phase.q, phase.s1, phase.s2))):
+            _BASIS_CACHE.move_to_end(key)
+            basis = cls.__new__(cls)
+            basis.leg, basis.phase = leg, phase
+            basis.ym, basis.yc, basis.yg = hit[1]
+            return basis
+        basis = cls(leg, phase)
+        for a in (basis.ym, basis.yc, basis.yg):
+            a.setflags(write=False)
+        _BASIS_CACHE[key] = ((phase.q.copy(), phase.s1.copy(), phase.s2.copy()), (basis.ym, basis.yc, basis.yg))
+        while len(_BASIS_CACHE) > BASIS_CACHE_SIZE:
+            _BASIS_CACHE.popitem(last=False)
+        return basis
 
     def parts(self, params: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per-variant unit-frequency inertial, Coriolis and gravity torques, each (D, n, nv)."""
@@ -302,3 +333,87 @@ def evaluate_parts(phase: PhaseSamples, params: Params, inertial, coriolis, grav
     ideal_dyn = dyn - params.armature[:, None, :] * phase.s2
     ideal = w2 * ideal_dyn[:, None] + gravity[:, None]
     return Batch(w, total, ideal, np.broadcast_to(qd[None], total.shape))
+
+
+IDEAL_P2P = "ideal_p2p"
+"""Pseudo-metric of :class:`MetricCurve`: the ideal pendulum's peak-to-peak torque (eq. 18's denominator)."""
+
+
+class MetricCurve:
+    r"""One variant's metric as a function of frequency, for many cheap calls (minimum searches).
+
+    The unit-frequency terms are precomputed joint-major,
+    :math:`\tau(\omega) = \omega^2 A + \omega B + C` and
+    :math:`\hat\tau(\omega) = \omega^2 \hat A + G` (:meth:`Basis.metric_chunks`), so a
+    call at one frequency is a handful of operations on (nv, n) arrays. Same
+    numbers as ``period_metrics`` of :func:`evaluate_parts` to rounding.
+
+    Args:
+        basis: the variant's kinematics basis.
+        params: one variant (``params.count == 1``).
+        metric: one of :data:`~exopin.metrics.METRICS`, or :data:`IDEAL_P2P`.
+        reference: optional ``(basis, params)`` of the pendulum whose *ideal*
+            peak-to-peak torque ``magnitude_db`` divides by (default: the variant's own).
+    """
+
+    def __init__(self, basis: Basis, params: Params, metric: str, reference: tuple[Basis, Params] | None = None):
+        from .exceptions import TrajectoryError
+        from .metrics import METRICS
+
+        if params.count != 1:
+            raise ValueError("MetricCurve: params must hold one variant")
+        if metric not in METRICS and metric != IDEAL_P2P:
+            raise TrajectoryError(f"metric: must be one of {', '.join(METRICS + (IDEAL_P2P,))}, got {metric!r}")
+        self.metric = metric
+        self.n = basis.phase.q.shape[0]
+        a, self.b, self.c, self.a_ideal, self.g = self._terms(basis, params)
+        self.a = a
+        self.s1 = np.ascontiguousarray(basis.phase.s1.T)
+        if reference is not None:
+            _, _, _, self.ref_a, self.ref_g = self._terms(*reference)
+        else:
+            self.ref_a, self.ref_g = self.a_ideal, self.g
+
+    @staticmethod
+    def _terms(basis: Basis, params: Params):
+        ph = basis.phase
+        pi = params.inertial[0]
+        dyn = np.ascontiguousarray(((basis.ym + basis.yc) @ pi).T)  # (nv, n)
+        grav = np.ascontiguousarray((basis.yg @ pi).T)
+        s1, s2 = ph.s1.T, ph.s2.T
+        arm, tc, b = (x[0][:, None] for x in (params.armature, params.coulomb, params.viscous))
+        return dyn + arm * s2, b * s1, grav + tc * np.sign(s1), dyn, grav
+
+    def __call__(self, omegas) -> np.ndarray:
+        """The metric at ``omegas`` [rad/s], shape (W, nv)."""
+        w = np.atleast_1d(np.asarray(omegas, dtype=float))
+        if w.size == 1:  # the minimum search's case: plain scalars, no broadcasting
+            x = float(w[0])
+            return self._metric(x * x, x, lambda a, b, c: (x * x) * a + x * b + c)[None]
+        w2, w1 = (w * w)[:, None, None], w[:, None, None]
+        return self._metric(w2, w1, lambda a, b, c: w2 * a + w1 * b + c)
+
+    def _metric(self, w2, w1, combine) -> np.ndarray:
+        m, n = self.metric, self.n
+        if m == IDEAL_P2P:
+            t = combine(self.a_ideal, 0.0, self.g)
+            return t.max(axis=-1) - t.min(axis=-1)
+        t = combine(self.a, self.b, self.c)
+        if m == "magnitude_db":
+            r = combine(self.ref_a, 0.0, self.ref_g)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return 20.0 * np.log10((t.max(axis=-1) - t.min(axis=-1)) / (r.max(axis=-1) - r.min(axis=-1)))
+        if m == "torque_rms":
+            return np.sqrt(np.einsum("...k,...k->...", t, t) / n)
+        if m == "torque_peak":
+            return np.maximum(t.max(axis=-1), -t.min(axis=-1))
+        if m == "torque_p2p":
+            return t.max(axis=-1) - t.min(axis=-1)
+        p = t * (w1 * self.s1)
+        if m == "power_rms":
+            return np.sqrt(np.einsum("...k,...k->...", p, p) / n)
+        if m == "power_peak":
+            return np.abs(p).max(axis=-1)
+        if m == "power_mean_abs":
+            return np.abs(p).mean(axis=-1)
+        return p.mean(axis=-1)  # power_mean

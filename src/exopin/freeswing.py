@@ -91,6 +91,8 @@ DEFAULT_ATOL = 1e-12
 DEFAULT_METHOD = "DOP853"
 MAX_DURATION = 3600.0
 MAX_OUTPUT_SAMPLES = 5_000_000
+MAX_SPACING_CHANGE = 0.25
+"""Largest change of a half period (relative) within the run of extrema a mode is measured on."""
 STICK_TOL = 1e-10
 """Relative slack of the stick test ``|F_c| <= tau_c (1 + STICK_TOL)``."""
 
@@ -153,6 +155,10 @@ class LinearModes:
         decrement: logarithmic decrement per period ``2 pi zeta / sqrt(1 - zeta^2)`` (inf if
             overdamped).
         M, K, B: the linearised matrices.
+        left: per mode, the left eigenvector (row) of the state matrix for the first
+            eigenvalue of its pair: ``z = left @ [q; qd]`` is that mode's complex modal
+            coordinate, decoupled from the other modes in the linear regime even when the
+            damping is not proportional.
     """
 
     omega_n: np.ndarray
@@ -164,6 +170,7 @@ class LinearModes:
     M: np.ndarray
     K: np.ndarray
     B: np.ndarray
+    left: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=complex))
 
     @property
     def oscillatory(self) -> np.ndarray:
@@ -176,12 +183,23 @@ class LinearModes:
         return np.sqrt(np.real(self.eigenvalues[:, 0] * self.eigenvalues[:, 1]))
 
 
-def _pair_eigenvalues(ev: np.ndarray, omega_n: np.ndarray) -> np.ndarray:
-    """Group the 2n state eigenvalues into n pairs matched with the undamped frequencies."""
+def _pair_eigenvalues(ev: np.ndarray, vecs: np.ndarray, shapes: np.ndarray, M: np.ndarray
+                      ) -> list[tuple[int, int]]:
+    """Group the 2n state eigenvalues into n index pairs, one per undamped mode.
+
+    A complex eigenvalue pairs with its conjugate; real ones (overdamped) pair among
+    themselves. Each eigenvector's position part ``u`` is expanded on the M-orthonormal
+    undamped shapes (``c = Phi^T M u``); of all admissible pairings and assignments to
+    modes, the one with the largest total share ``|c_i|^2 / |c|^2`` of each pair in its
+    mode is kept, so a mode keeps its label (its shape) as damping grows. Pairs are
+    returned in mode order, the eigenvalue with positive imaginary part first.
+    """
     ev = np.asarray(ev, dtype=complex)
-    n = len(omega_n)
-    idx = list(range(len(ev)))
-    best, best_cost = None, math.inf
+    n = shapes.shape[1]
+    nv = M.shape[0]
+    c = shapes.T @ M @ vecs[:nv]  # (modes, eigen)
+    share = np.abs(c) ** 2
+    share = share / np.maximum(share.sum(axis=0, keepdims=True), 1e-300)
 
     def pairings(items):
         if not items:
@@ -193,28 +211,24 @@ def _pair_eigenvalues(ev: np.ndarray, omega_n: np.ndarray) -> np.ndarray:
             for p in pairings(rest):
                 yield [(a, items[k])] + p
 
-    for p in pairings(idx):
-        ok = True
-        mags = []
-        for a, b in p:
-            la, lb = ev[a], ev[b]
-            cplx = abs(la.imag) > 1e-12 * max(abs(la), 1.0) or abs(lb.imag) > 1e-12 * max(abs(lb), 1.0)
-            if cplx and abs(la - np.conj(lb)) > 1e-8 * max(abs(la), 1.0):
-                ok = False
-                break
-            mags.append(math.sqrt(max(float(np.real(la * lb)), 0.0)))
-        if not ok:
+    def is_cplx(x):
+        return abs(x.imag) > 1e-12 * max(abs(x), 1.0)
+
+    best, best_score = None, -math.inf
+    for p in pairings(list(range(len(ev)))):
+        if any((is_cplx(ev[a]) or is_cplx(ev[b])) and abs(ev[a] - np.conj(ev[b])) > 1e-8 * max(abs(ev[a]), 1.0)
+               for a, b in p):
             continue
-        order = np.argsort(mags)
-        cost = sum(abs(math.log(max(mags[o], 1e-300) / max(omega_n[i], 1e-300)))
-                   for i, o in enumerate(order))
-        if cost < best_cost:
-            best_cost = cost
-            best = [p[o] for o in order]
-    if best is None:  # cannot happen for real matrices; keep a safe fallback
-        s = np.sort_complex(ev)
-        return s.reshape(n, 2)
-    return np.array([[ev[a], ev[b]] for a, b in best])
+        for perm in itertools.permutations(range(n)):
+            score = sum(share[m, a] + share[m, b] for (a, b), m in zip(p, perm))
+            if score > best_score + 1e-12:
+                best_score = score
+                best = [None] * n
+                for pair, m in zip(p, perm):
+                    best[m] = pair
+    if best is None:  # not reachable for real matrices
+        raise SimulationError("linear modes: cannot pair the state-matrix eigenvalues")
+    return [(a, b) if ev[a].imag >= ev[b].imag else (b, a) for a, b in best]
 
 
 def linear_modes(leg: LegModel | LegDesign | str | None = None, *, damping: bool = True,
@@ -245,8 +259,10 @@ def _modes_from_matrices(M, K, B, *, scipy_linalg=None) -> LinearModes:
     nv = M.shape[0]
     Minv = np.linalg.inv(M)
     A = np.block([[np.zeros((nv, nv)), np.eye(nv)], [-Minv @ K, -Minv @ B]])
-    ev = np.linalg.eigvals(A)
-    pairs = _pair_eigenvalues(ev, omega_n)
+    ev, V = np.linalg.eig(A)
+    idx = _pair_eigenvalues(ev, V, shapes, M)
+    pairs = np.array([[ev[a], ev[b]] for a, b in idx])
+    left = np.linalg.inv(V)[[a for a, _ in idx]]
     prod = np.real(pairs[:, 0] * pairs[:, 1])
     wn_d = np.sqrt(np.clip(prod, 0.0, None))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -261,7 +277,7 @@ def _modes_from_matrices(M, K, B, *, scipy_linalg=None) -> LinearModes:
         k = int(np.argmax(np.abs(shapes[:, i]) > 1e-12 * np.abs(shapes[:, i]).max()))
         if shapes[k, i] < 0:
             shapes[:, i] *= -1
-    return LinearModes(omega_n, shapes, pairs, omega_d, zeta, dec, M, K, B)
+    return LinearModes(omega_n, shapes, pairs, omega_d, zeta, dec, M, K, B, left)
 
 
 # -- release ---------------------------------------------------------------------------------
@@ -595,12 +611,15 @@ class ModeMeasurement:
         omega_d: damped frequency [rad/s], ``pi / (mean spacing of the extrema)``
             (nan with fewer than 3 extrema).
         decrement: logarithmic decrement per period from a least-squares fit of
-            ``ln|eta_k|`` against ``t_k`` over the extrema (nan with fewer than 3).
+            ``ln|Re z_k|`` against ``t_k`` over the extrema (nan with fewer than 3).
         zeta: ``delta / sqrt(4 pi^2 + delta^2)``.
         extrema: number of extrema used.
-        amplitude: ``|eta|`` of the first extremum [rad].
-        loss_per_cycle: median drop of ``|eta|`` per period [rad] (linear decay is the mark of
-            Coulomb friction, exponential decay that of viscous friction).
+        amplitude: ``|Re z|`` of the first extremum (modal units).
+        loss_per_cycle: median drop of ``|Re z|`` per period (modal units; a constant drop is
+            the mark of Coulomb friction, a constant ratio that of viscous friction).
+        spacing_spread: standard deviation / mean of the half periods used (0 for a clean
+            linear mode; large when a strongly damped mode is measured at a large amplitude,
+            where the other mode's nonlinear leakage dominates after a few extrema).
     """
 
     mode: int
@@ -610,19 +629,29 @@ class ModeMeasurement:
     extrema: int
     amplitude: float
     loss_per_cycle: float
+    spacing_spread: float = math.nan
+
+    @property
+    def regular(self) -> bool:
+        """Extrema evenly spaced (spread of the half periods below 5%): a clean measurement."""
+        return bool(self.spacing_spread < 0.05)
 
 
-def _extrema(t, eta, etad, moving, min_gap):
-    """Times and values of the extrema of ``eta`` (zero crossings of ``etad``)."""
-    s = np.sign(etad)
-    idx = np.nonzero((s[:-1] * s[1:] < 0) & moving[:-1] & moving[1:])[0]
-    tc = t[idx] - etad[idx] * (t[idx + 1] - t[idx]) / (etad[idx + 1] - etad[idx])
-    w = (tc - t[idx]) / (t[idx + 1] - t[idx])
-    ec = eta[idx] * (1 - w) + eta[idx + 1] * w
-    # drop pairs of crossings closer than min_gap (wiggles from the other mode)
+def _extrema(t, x, moving, min_gap):
+    """Times and values of the extrema of ``x`` (sign changes of its central difference)."""
+    xd = np.gradient(x, t)
+    sgn = np.sign(xd)
+    idx = np.nonzero((sgn[:-1] * sgn[1:] < 0) & moving[:-1] & moving[1:])[0]
+    tc = t[idx] - xd[idx] * (t[idx + 1] - t[idx]) / (xd[idx + 1] - xd[idx])
+    # the value at the crossing: the parabola through three samples around it
+    ec = np.empty(len(idx))
+    for m, i in enumerate(idx):
+        i0 = min(max(i - 1, 0), len(t) - 3)
+        c = np.polyfit(t[i0:i0 + 3] - t[i], x[i0:i0 + 3], 2)
+        ec[m] = np.polyval(c, tc[m] - t[i])
     keep_t, keep_e = [], []
     i = 0
-    while i < len(tc):
+    while i < len(tc):  # drop pairs of crossings closer than min_gap (wiggles)
         if i + 1 < len(tc) and tc[i + 1] - tc[i] < min_gap:
             i += 2
             continue
@@ -633,39 +662,62 @@ def _extrema(t, eta, etad, moving, min_gap):
 
 
 def measure_modes(swing: FreeSwing, leg: LegModel | LegDesign | str | None = None,
-                  modes: LinearModes | None = None, *, min_relative_amplitude: float = 1e-4
+                  modes: LinearModes | None = None, *, min_relative_amplitude: float = 1e-3
                   ) -> list[ModeMeasurement]:
-    """Measure each mode's damped frequency and decrement in a simulated swing.
+    r"""Measure each mode's damped frequency and logarithmic decrement in a simulated swing.
 
-    The response is projected on the undamped mode shapes, ``eta = Phi^{-1} q``; each
-    modal coordinate's extrema (zero crossings of ``eta_dot``, linearly interpolated)
-    give the half-period spacing and the decay. Extrema smaller than
-    ``min_relative_amplitude`` times the first, or while the leg is stuck, are ignored.
+    The simulated state :math:`x = [q;\ \dot q]` is projected on each mode's left
+    eigenvector of the linearised state matrix, :math:`z_i = u_i^\top x` (exactly the
+    mode's own coordinate in the linear regime, whatever the damping); the extrema of
+    :math:`\mathrm{Re}\,z_i` (sign changes of its central difference, located by linear
+    interpolation, values by a local parabola) are spaced by half a damped period and
+    decay by :math:`e^{-\delta/2}` per half period. So ``omega_d = pi / spacing`` (a
+    least-squares fit of the extremum times) and ``decrement`` from a least-squares fit of
+    ``ln|Re z|`` at the extrema. Extrema below ``min_relative_amplitude`` times the first,
+    or while the whole leg is stuck, are ignored, and so is everything after the first
+    half period that departs by more than :data:`MAX_SPACING_CHANGE` from the earlier ones;
+    an overdamped mode has no extrema (nan). For a strongly damped mode, release in its
+    shape at a small angle (:func:`mode_table`) for a clean measurement.
 
     Args:
         swing: the simulated swing.
-        leg: the model it was simulated with (for the mode shapes), unless ``modes`` is given.
+        leg: the model it was simulated with, unless ``modes`` is given.
         modes: linearised modes (default ``linear_modes(leg)``).
     """
     if modes is None:
         modes = linear_modes(_as_leg(leg))
-    Phi = modes.shapes
-    eta = np.linalg.solve(Phi, swing.q.T).T
-    etad = np.linalg.solve(Phi, swing.qd.T).T
+    x = np.hstack([swing.q, swing.qd])
     moving = ~swing.stuck.all(axis=1)
     out = []
-    for i in range(Phi.shape[1]):
-        w_ref = modes.omega_d[i] if modes.omega_d[i] > 0 else modes.omega_n[i]
+    for i in range(len(modes.omega_n)):
+        if not modes.oscillatory[i]:
+            out.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, 0, 0.0, math.nan))
+            continue
+        z = x @ modes.left[i]
+        xr = np.real(z) if np.abs(np.real(z)).max() >= np.abs(np.imag(z)).max() * 1e-3 else np.imag(z)
+        w_ref = modes.omega_d[i]
         min_gap = 0.3 * math.pi / w_ref if w_ref > 0 else 0.0
-        tk, ek = _extrema(swing.t, eta[:, i], etad[:, i], moving, min_gap)
+        tk, ek = _extrema(swing.t, xr, moving, min_gap)
         a = np.abs(ek)
         if len(a):
-            good = a >= min_relative_amplitude * a[0]
+            good = a >= min_relative_amplitude * a.max()
             tk, ek, a = tk[good], ek[good], a[good]
+        # keep the regular run of extrema: stop where a half-period departs by more than
+        # MAX_SPACING_CHANGE from the median of those before (the mode has decayed into
+        # the other mode's nonlinear leakage)
+        d = np.diff(tk)
+        stop = len(tk)
+        for k in range(1, len(d)):
+            if abs(d[k] / np.median(d[:k]) - 1.0) > MAX_SPACING_CHANGE:
+                stop = k + 1
+                break
+        tk, ek, a = tk[:stop], ek[:stop], a[:stop]
+        amp0 = float(a[0]) if len(a) else 0.0
         if len(tk) < 3:
-            out.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, len(tk),
-                                       float(a[0]) if len(a) else 0.0, math.nan))
+            out.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, len(tk), amp0, math.nan))
             continue
+        d = np.diff(tk)
+        spread = float(np.std(d) / np.mean(d))
         kk = np.arange(len(tk))
         half = float(np.polyfit(kk, tk, 1)[0])
         wd = math.pi / half
@@ -673,42 +725,63 @@ def measure_modes(swing: FreeSwing, leg: LegModel | LegDesign | str | None = Non
         dec = -slope * 2 * half
         zeta = dec / math.sqrt(4 * math.pi**2 + dec**2)
         loss = float(np.median(a[:-2] - a[2:])) if len(a) > 2 else math.nan
-        out.append(ModeMeasurement(i + 1, wd, dec, zeta, len(tk), float(a[0]), loss))
+        out.append(ModeMeasurement(i + 1, wd, dec, zeta, len(tk), amp0, loss, spread))
     return out
 
 
-def mode_table(leg: LegModel | LegDesign | str | None = None, *, release_deg: float = 2.0,
-               release: str = "hip", duration: float = 20.0, coulomb: bool = False,
+def mode_table(leg: LegModel | LegDesign | str | None = None, *, release_deg: float = 1.0,
+               release: str = "modes", duration: float = 10.0, coulomb: bool = False,
                label: str | None = None, **kw) -> pd.DataFrame:
     """Simulated against linearised modes for one leg, one row per mode.
 
     Columns: ``design, mode, omega_n`` (undamped, with Je), ``omega_d_lin, zeta_lin,
     decrement_lin`` (linearised, with b), ``omega_d_sim, decrement_sim, zeta_sim,
-    extrema`` (measured), ``freq_rel_err = omega_d_sim / omega_d_lin - 1``.
-    By default a small release (2 deg) without Coulomb friction, where the
-    linearised model applies.
+    extrema`` (measured), ``freq_rel_err = omega_d_sim / omega_d_lin - 1``,
+    ``decrement_rel_err``.
+
+    With ``release="modes"`` (default) each mode is measured in its own run, released
+    in its mode shape (largest joint angle ``release_deg``), so a strongly damped mode
+    is not buried under the other one; any other :data:`RELEASES` value measures both
+    modes in one run. By default a small release (1 deg) without Coulomb friction,
+    where the linearised model applies (Coulomb friction stops a small swing at once).
     """
     import pandas as pd
 
     leg = _as_leg(leg)
     lin = linear_modes(leg, damping=kw.get("viscous", True))
-    sw = free_swing(leg, release_deg, release=release, duration=duration, coulomb=coulomb, **kw)
-    meas = measure_modes(sw, modes=lin)
+    nmodes = len(lin.omega_n)
+    if release == "modes":
+        meas = []
+        for i in range(nmodes):
+            if not lin.oscillatory[i]:
+                meas.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, 0, 0.0, math.nan))
+                continue
+            sw = free_swing(leg, release_deg, release=f"mode{i + 1}", duration=duration,
+                            coulomb=coulomb, **kw)
+            meas.append(measure_modes(sw, modes=lin)[i])
+    else:
+        sw = free_swing(leg, release_deg, release=release, duration=duration, coulomb=coulomb, **kw)
+        meas = measure_modes(sw, modes=lin)
     rows = []
     for i, m in enumerate(meas):
         wl = float(lin.omega_d[i])
+        dl = float(lin.decrement[i])
         rows.append({
-            "design": label or leg.name, "mode": i + 1, "omega_n": float(lin.omega_n[i]),
-            "omega_d_lin": wl, "zeta_lin": float(lin.zeta[i]), "decrement_lin": float(lin.decrement[i]),
+            "design": label or leg.name, "mode": i + 1, "je_hip": float(leg.armature[0]),
+            "ratio": float(leg.ratio[0]),
+            "b_hip": float(leg.viscous[0]), "omega_n": float(lin.omega_n[i]),
+            "omega_d_lin": wl, "zeta_lin": float(lin.zeta[i]), "decrement_lin": dl,
             "omega_d_sim": m.omega_d, "decrement_sim": m.decrement, "zeta_sim": m.zeta,
             "extrema": m.extrema,
             "freq_rel_err": (m.omega_d / wl - 1.0) if wl > 0 and math.isfinite(m.omega_d) else math.nan,
+            "decrement_rel_err": ((m.decrement / dl - 1.0) if dl > 0 and math.isfinite(m.decrement)
+                                  else math.nan),
         })
     return pd.DataFrame(rows)
 
 
-def compare_designs(designs: dict[str, LegDesign] | None = None, *, release_deg: float = 2.0,
-                    duration: float = 20.0, coulomb: bool = False, **kw) -> pd.DataFrame:
+def compare_designs(designs: dict[str, LegDesign] | None = None, *, release_deg: float = 1.0,
+                    duration: float = 10.0, coulomb: bool = False, **kw) -> pd.DataFrame:
     """:func:`mode_table` for several designs (default: Je x {0, 0.5, 1, 2} at N = 50, 100, 160)."""
     import pandas as pd
 
@@ -782,8 +855,8 @@ def transparency_map(leg: LegModel | LegDesign | str | None = None, je=None, rat
     design = leg.design
     law = design.hip.law if design is not None else CSD20
     rotor = design.hip.rotor_inertia if design is not None else (1.81e-5 + 9e-6 + 2e-6)
-    je = np.linspace(0.0, 1.5, 31) if je is None else np.asarray(je, dtype=float)
-    ratios = np.linspace(30.0, 200.0, 35) if ratios is None else np.asarray(ratios, dtype=float)
+    je = np.linspace(0.0, 1.5, 61) if je is None else np.asarray(je, dtype=float)
+    ratios = np.linspace(30.0, 200.0, 69) if ratios is None else np.asarray(ratios, dtype=float)
     for n in ratios:
         law.check_ratio(float(n), param="ratio")
     if np.any(~np.isfinite(je)) or np.any(je < 0):
@@ -818,7 +891,10 @@ def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXO
 
     Panels (a), (b): filled contours of ``omega_d`` of modes 1 and 2 (grey where the
     mode is overdamped and does not oscillate), the eq. 1 curve ``Je = J_rot N^2``
-    and the standard design. Panel (c): undamped ``omega_n`` vs Je (independent of N),
+    and the standard design. Modes are numbered by undamped frequency; near
+    ``Je ~ 0.27 kg m^2`` (standard masses and lengths) the two undamped modes veer
+    and exchange shapes (hip-dominant and knee-dominant), and since the knee-dominant
+    one is the more damped, the overdamped region jumps from mode 2 to mode 1 there. Panel (c): undamped ``omega_n`` vs Je (independent of N),
     with simulated points if ``simulated`` (a :func:`compare_designs` table) is given.
     Panel (d): the smallest hip release angle that moves the unpowered leg at all
     (static Coulomb friction ``tau_c(N)`` against gravity).
@@ -832,6 +908,7 @@ def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXO
     nn = np.sort(table["ratio"].unique())
     t = table.set_index(["je", "ratio"]).sort_index()
     fig, axes = plt.subplots(2, 2, figsize=(11, 8.5), constrained_layout=True)
+    first_n = t.xs(nn[0], level="ratio")
     for i, axp in enumerate(axes[0]):
         Z = np.array([[t.loc[(j, n), f"omega_d{i + 1}"] for n in nn] for j in je])
         Zm = np.ma.masked_where(Z <= 0, Z)
@@ -844,34 +921,48 @@ def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXO
             eq1 = table.groupby("ratio")["je_eq1"].first().reindex(nn)
             ok = eq1.values <= je.max()
             axp.plot(nn[ok], eq1.values[ok], "w--", lw=1.5, label="eq. 1: $J_e = J_{rot} N^2$")
+        gap = (first_n[f"omega_n2"] - first_n[f"omega_n1"]).to_numpy()
+        j_veer = je[int(np.argmin(gap))]
+        if 0 < j_veer < je.max():
+            axp.axhline(j_veer, color="w", ls=":", lw=1, label=f"modes veer (Je = {j_veer:.2g})")
         if design is not None:
-            axp.plot(design.hip.ratio, design.je[0], "r*", ms=12, label="standard design")
+            axp.plot(design.hip.ratio, design.je[0], "r*", ms=12, label=design.name)
         axp.set_xlabel("gear ratio N (sets b(N), tau_c(N) of eq. 2)")
         axp.set_ylabel("reflected inertia $J_e$ [kg m$^2$]")
-        axp.set_title(f"({'ab'[i]}) mode {i + 1}; grey: overdamped (no oscillation)")
+        axp.set_title(f"({'ab'[i]}) mode {i + 1} (by undamped frequency); grey: overdamped",
+                      fontsize=10)
         axp.legend(loc="upper left", fontsize=8)
     ax3 = axes[1, 0]
     first = t.xs(nn[0], level="ratio")
     for i, style in enumerate(("-", "--")):
-        ax3.plot(je, first.loc[je, f"omega_n{i + 1}"], style, color="C0" if i == 0 else "C1",
-                 label=f"mode {i + 1}, linearised (undamped)")
-    if simulated is not None and len(simulated):
-        for i in (1, 2):
-            s = simulated[simulated["mode"] == i]
-            if "je" in s:
-                ax3.plot(s["je"], s["omega_d_sim"], "o" if i == 1 else "s", mfc="none",
-                         color="C0" if i == 1 else "C1", label=f"mode {i}, simulated")
+        ax3.plot(je, first.loc[je, f"omega_n{i + 1}"], style, color="k", lw=0.8,
+                 label=f"mode {i + 1} undamped $\\omega_n$")
+    show_n = (sorted(simulated["ratio"].unique()) if simulated is not None and "ratio" in simulated
+              else [50.0, 100.0, 160.0])
+    for c_i, n_show in enumerate(show_n):
+        n_near = nn[np.argmin(np.abs(nn - n_show))]
+        sub = t.xs(n_near, level="ratio")
+        for i, style in enumerate(("-", "--")):
+            wd = sub.loc[je, f"omega_d{i + 1}"].to_numpy()
+            ax3.plot(je, np.where(wd > 0, wd, np.nan), style, color=f"C{c_i}",
+                     label=f"N = {n_near:g}: $\\omega_d$ linearised" if i == 0 else None)
+        if simulated is not None and len(simulated):
+            sim = simulated[np.isclose(simulated["ratio"], n_show)]
+            for i in (1, 2):
+                si = sim[sim["mode"] == i]
+                ax3.plot(si["je_hip"], si["omega_d_sim"], "o" if i == 1 else "s", mfc="none",
+                         color=f"C{c_i}", label=f"N = {n_show:g}: simulated" if i == 1 else None)
     ax3.set_xlabel("reflected inertia $J_e$ [kg m$^2$]")
     ax3.set_ylabel("natural frequency [rad/s]")
-    ax3.set_title("(c) natural frequency vs Je (mass alone does not move it when Je = 0)")
+    ax3.set_title("(c) solid: mode 1, dashed: mode 2; markers: free swing", fontsize=10)
     ax3.grid(alpha=0.3)
-    ax3.legend(fontsize=8)
+    ax3.legend(fontsize=7, ncol=2)
     ax4 = axes[1, 1]
     bk = table.groupby("ratio")["breakaway_deg"].first().reindex(nn)
     ax4.plot(nn, bk.values, "k-")
-    ax4.set_xlabel("gear ratio N")
+    ax4.set_xlabel("gear ratio N (hip raised, knee straight, released at rest)")
     ax4.set_ylabel("smallest hip release that moves the leg [deg]")
-    ax4.set_title("(d) static Coulomb friction tau_c(N) against gravity")
+    ax4.set_title("(d) static Coulomb friction tau_c(N) against gravity", fontsize=10)
     ax4.grid(alpha=0.3)
     return fig
 
@@ -943,29 +1034,40 @@ class ReportSection:
 def _trend_rows(cases: dict[str, LegDesign], release_deg: float, duration: float):
     rows = []
     for label, d in cases.items():
-        leg = load_model(d)
-        lin = linear_modes(leg)
-        sw = free_swing(leg, release_deg, duration=duration, coulomb=False)
-        meas = measure_modes(sw, modes=lin)
-        row = {"case": label}
-        for i, m in enumerate(meas):
-            row[f"omega_n{i + 1}"] = float(lin.omega_n[i])
-            row[f"omega_d{i + 1}_lin"] = float(lin.omega_d[i])
-            row[f"omega_d{i + 1}_sim"] = m.omega_d
+        mt = mode_table(d, release_deg=release_deg, duration=duration, label=label)
+        row: dict[str, Any] = {"case": label}
+        for _, r in mt.iterrows():
+            i = int(r["mode"])
+            row[f"omega_n{i}"] = r["omega_n"]
+            row[f"omega_d{i}_lin"] = r["omega_d_lin"]
+            row[f"omega_d{i}_sim"] = r["omega_d_sim"]
+            row[f"zeta{i}_lin"] = r["zeta_lin"]
         rows.append(row)
     return rows
 
 
-def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *, factors=(0.5, 1.0, 2.0),
-                             release_deg: float = 2.0, duration: float = 20.0) -> ReportSection:
+def _same(table, a: str, b: str) -> bool:
+    ga = table[table["variable"] == a].sort_values("R")
+    gb = table[table["variable"] == b].sort_values("R")
+    if len(ga) != len(gb) or not len(ga):
+        return False
+    cols = [c for c in table.columns if c.endswith("_lin")]
+    return bool(np.allclose(ga[cols].to_numpy(dtype=float), gb[cols].to_numpy(dtype=float),
+                            rtol=1e-9, atol=1e-12, equal_nan=True))
+
+
+def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
+                             factors=(0.5, 0.7071, 1.0, 1.4142, 2.0),
+                             release_deg: float = 1.0, duration: float = 10.0) -> ReportSection:
     """The free-swing section of ``exopin reproduce``: simulated natural frequencies against
     the trends of the paper's Figs. 5 and 7.
 
     For each variable of Fig. 7 scaled by R (Je, friction through N = 100R with Je = 0,
     thigh, shank, both lengths; Je and lengths without friction, as the paper's
-    isolated cases) the small-amplitude free swing (Coulomb off: it would stop the
-    swing; viscous on where the case has friction) is simulated and its measured damped
-    frequency compared with the linearised one. Fig. 5 is the Je row at R = 0.5, 1, 2.
+    isolated cases) the small-amplitude free swing (each mode released in its shape,
+    :func:`mode_table`; Coulomb off: it would stop a small swing at once; viscous on
+    where the case has friction) is simulated and its measured damped frequency compared
+    with the linearised one. Fig. 5 is the Je row at R = 0.5, 1, 2.
 
     Returns:
         a :class:`ReportSection` (markdown, a matplotlib figure, the table).
@@ -995,7 +1097,8 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *, factors=(0.5, 1
     markers = {"Je": "o", "N = 100R": "d", "l_Thigh": "x", "l_Shank": "*", "l_Thigh and l_Shank": "s"}
     for i, ax in enumerate(axes):
         for var, g in table.groupby("variable", sort=False):
-            ax.plot(g["R"], g[f"omega_d{i + 1}_lin"], "-", lw=1, color="0.6")
+            lin_ = g[f"omega_d{i + 1}_lin"].to_numpy(dtype=float)
+            ax.plot(g["R"], np.where(lin_ > 0, lin_, np.nan), "-", lw=1, color="0.6")
             ax.plot(g["R"], g[f"omega_d{i + 1}_sim"], markers[var], ls="none", label=var, ms=7)
         ax.set_xscale("log", base=2)
         ax.set_xlabel("factor R of the variable")
@@ -1031,16 +1134,23 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *, factors=(0.5, 1
             "overdamped" if z >= 1 else f"omega_d = {w:.3f} rad/s" for z, w in zip(lm.zeta, lm.omega_d))
         + ").",
         "",
-        f"Small release ({release_deg:g} deg at the hip, {duration:g} s, Coulomb off, viscous as "
-        "in each case): the measured damped frequency of each mode against the linearised one; "
+        f"Small release (each mode released in its own shape, {release_deg:g} deg, {duration:g} s, "
+        "Coulomb off, viscous as in each case): the measured damped frequency of each mode "
+        "against the linearised one; "
         f"largest relative difference {errs[0]:.1e} (mode 1), {errs[1]:.1e} (mode 2).",
         "",
         "| variable | R | mode 1 sim [rad/s] | mode 1 lin | mode 2 sim | mode 2 lin |",
         "|---|---|---|---|---|---|",
     ]
     for _, r in table.iterrows():
-        md.append(f"| {r['variable']} | {r['R']:g} | {r['omega_d1_sim']:.4g} | {r['omega_d1_lin']:.4g} | "
-                  f"{r['omega_d2_sim']:.4g} | {r['omega_d2_lin']:.4g} |")
+        cells = []
+        for i in (1, 2):
+            lin_, sim_ = r[f"omega_d{i}_lin"], r[f"omega_d{i}_sim"]
+            if not lin_ > 0:
+                cells += ["overdamped", "overdamped"]
+            else:
+                cells += [f"{sim_:.4f}" if math.isfinite(sim_) else "-", f"{lin_:.4f}"]
+        md.append(f"| {r['variable']} | {r['R']:g} | " + " | ".join(cells) + " |")
     md += [
         "",
         "Trends (mode 1 / mode 2) against the paper:",
@@ -1057,6 +1167,15 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *, factors=(0.5, 1
         "lowers omega_d = omega_n sqrt(1 - zeta^2); Coulomb tau_c(N) stops it). The paper's rising "
         "knee minimum-torque frequency with N is therefore not a resonance shift, as the paper "
         "itself argues (friction braking the thigh's inertial and Coriolis effect on the shank).",
+        *([] if not _same(table, "l_Thigh", "l_Shank") else [
+            "- Thigh and shank give the *same* natural frequencies: for point masses, the trace "
+            "and determinant of M^-1 K, (m1 + m2) g (l1 + l2) / (m1 l1 l2) and "
+            "(m1 + m2) g^2 / (m1 l1 l2), are symmetric in l1 and l2. The different thigh and "
+            "shank curves of the paper's Fig. 7 (frequency of minimum torque) therefore come "
+            "from the forced swing, not from a resonance shift."]),
+        f"- The simulated frequencies differ from the linearised ones by the pendulum's "
+        f"amplitude-dependent softening (it scales with the amplitude squared and does not "
+        f"change with the output step): at {release_deg:g} deg, {errs[0]:.1e} / {errs[1]:.1e}.",
         "- Mass alone (Je = 0, no friction) leaves the frequencies unchanged (M and K scale "
         "together); with Je it is Je/(m l^2) that counts, so the paper's heavy actuator "
         "(2m, 2Je) has the standard design's natural frequencies.",

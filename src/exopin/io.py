@@ -143,14 +143,18 @@ MAX_XML_BYTES = 20_000_000
 
 
 def parse_xml(text: str | bytes, *, what: str = "URDF"):
-    """Parse XML safely: no DTD entities, no external entities, no network.
+    """Parse XML safely: no DTD at all, no entities, no external references, no network.
+
+    A URDF never needs a ``<!DOCTYPE>``; refusing it outright also refuses
+    entity expansion ("billion laughs"), external entities and external DTDs
+    before the text reaches Pinocchio, yourdfpy or MuJoCo.
 
     Returns:
         The root ``xml.etree.ElementTree.Element``.
 
     Raises:
-        URDFError: for malformed, oversized or unsafe XML (entity declarations,
-        external references).
+        URDFError: for malformed, oversized or unsafe XML (a DTD, entity
+        declarations, external references).
     """
     import defusedxml.ElementTree as SafeET
     from defusedxml import DefusedXmlException
@@ -162,9 +166,9 @@ def parse_xml(text: str | bytes, *, what: str = "URDF"):
     if len(raw) > MAX_XML_BYTES:
         raise URDFError(f"{what}: larger than {MAX_XML_BYTES} bytes")
     try:
-        return SafeET.fromstring(raw, forbid_dtd=False, forbid_entities=True, forbid_external=True)
+        return SafeET.fromstring(raw, forbid_dtd=True, forbid_entities=True, forbid_external=True)
     except DefusedXmlException as e:
-        raise URDFError(f"{what}: unsafe XML refused ({type(e).__name__}: entities and external "
+        raise URDFError(f"{what}: unsafe XML refused ({type(e).__name__}: a DTD, entities and external "
                         "references are not allowed)") from None
     except SafeET.ParseError as e:
         raise URDFError(f"{what}: not well-formed XML ({e})") from None

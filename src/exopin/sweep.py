@@ -9,7 +9,6 @@ plain per-sample RNEA of :mod:`exopin.dynamics`. Both give the same numbers.
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
@@ -20,7 +19,7 @@ from tqdm.auto import tqdm
 
 from .design import LegDesign
 from .dynamics import inverse_dynamics
-from .engine import Basis, Params, design_params, kinematics_key, model_params
+from .engine import IDEAL_P2P, Basis, MetricCurve, Params, design_params, kinematics_key, model_params
 from .exceptions import DesignError, TrajectoryError
 from .metrics import METRICS, period_metrics, refine_minimum
 from .model import JOINT_ROLES, LegModel, load_model
@@ -130,7 +129,8 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
         trajectory: a phase trajectory (default :func:`~exopin.trajectory.PaperSwing`).
         samples: samples per period n.
         derivative: ``"analytic"`` or ``"backward"`` (eqs. 19-20).
-        engine: ``"regressor"`` (batched) or ``"reference"`` (per-sample RNEA).
+        engine: ``"regressor"`` (batched), ``"reference"`` (per-sample RNEA) or
+            ``"parallel"`` (``pin.rneaInParallel``, one model pool per design: :mod:`exopin.parallel`).
         progress: show a progress bar (None: only on a terminal).
         db_reference: the ideal pendulum that eq. 18 divides by. None (default):
             each design's own ideal (same masses and lengths, eq. 14). A design
@@ -255,28 +255,15 @@ def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db
         basis, params = Basis.for_design(item, phase), design_params(item)
     else:
         basis, params = Basis(item, phase), model_params(item)
-    parts = basis.parts(params)
-    ref_parts = None
+    ref = None
     if db_reference is not None and metric == "magnitude_db" and not reference:
         ideal = ideal_of(db_reference)
         if isinstance(ideal, LegDesign):
-            rb, rp = Basis.for_design(ideal, phase), design_params(ideal)
+            ref = (Basis.for_design(ideal, phase), design_params(ideal))
         else:
-            rb, rp = Basis(ideal, phase), model_params(ideal)
-        ref_parts = (rp, rb.parts(rp))
-
-    def values(ws) -> np.ndarray:
-        from .engine import evaluate_parts
-        from .metrics import magnitude_db, p2p
-
-        w_ = np.atleast_1d(np.asarray(ws, float))
-        b = evaluate_parts(phase, params, *parts, w_)
-        if reference:
-            return p2p(b.ideal)[0]
-        if ref_parts is not None:
-            rb_ = evaluate_parts(phase, ref_parts[0], *ref_parts[1], w_)
-            return magnitude_db(b.total, rb_.ideal)[0]
-        return period_metrics(b.total, b.ideal, b.qd)[metric][0]
+            ref = (Basis(ideal, phase), model_params(ideal))
+    # the metric as a cheap function of omega (engine.MetricCurve: same numbers as period_metrics)
+    values = MetricCurve(basis, params, IDEAL_P2P if reference else metric, reference=ref)
 
     table = values(g)  # (W, nv)
     result = np.empty(table.shape[1])

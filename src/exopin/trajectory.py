@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -102,6 +102,14 @@ class PhaseSamples:
     q: np.ndarray
     s1: np.ndarray
     s2: np.ndarray
+
+    def __post_init__(self) -> None:
+        # sgn(0) = 0 (physics.md): a velocity that is zero up to rounding (the knee's cos(-pi/2) =
+        # 6e-17 at t = 0) is made exactly zero, so no Coulomb torque is applied at a reversal sample.
+        s1 = np.array(self.s1, dtype=float)
+        if s1.size:
+            s1[np.abs(s1) <= 1e-12 * np.max(np.abs(s1), axis=0)] = 0.0
+        object.__setattr__(self, "s1", s1)
 
     def at(self, omega: float) -> Samples:
         """Joint states at frequency ``omega`` [rad/s]."""

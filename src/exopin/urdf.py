@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import math
 import os
-import xml.dom.minidom
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources

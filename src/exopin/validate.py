@@ -145,6 +145,7 @@ class MujocoLeg:
             (Pinocchio order), before being overwritten.
         kinematic_error: largest body-position difference between the engines over
             random configurations [m] (checks joint order and axis signs).
+        warnings: MuJoCo's compile warnings (collected, not printed or logged to a file).
     """
 
     model: Any
@@ -153,6 +154,7 @@ class MujocoLeg:
     read_damping: np.ndarray
     read_frictionloss: np.ndarray
     kinematic_error: float
+    warnings: tuple[str, ...] = ()
 
 
 def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
@@ -174,6 +176,11 @@ def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
     mujoco = import_mujoco()
     import pinocchio as pin
 
+    warnings_: list[str] = []
+    previous = mujoco.get_mju_user_warning()
+    # MuJoCo's default handler prints compile warnings and appends them to MUJOCO_LOG.TXT in
+    # the working directory; collect them instead (MujocoLeg.warnings)
+    mujoco.set_mju_user_warning(lambda msg: warnings_.append(str(msg).strip()))
     try:
         try:
             mj = mujoco.MjModel.from_xml_string(with_mujoco_compiler(leg.urdf))
@@ -185,6 +192,8 @@ def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
     except ValueError as e:
         first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
         raise ValidationError(f"urdf: MuJoCo cannot compile it: {first}") from None
+    finally:
+        mujoco.set_mju_user_warning(previous)
     pm = leg.model
     if mj.nv != pm.nv:
         raise ValidationError(f"urdf: MuJoCo has {mj.nv} degrees of freedom, Pinocchio {pm.nv}")
@@ -243,7 +252,7 @@ def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
     if not np.array_equal(qadr, dof):
         # for hinge-only trees qpos and qvel addresses coincide; keep one map
         raise ValidationError("urdf: MuJoCo's qpos and qvel layouts differ (not a hinge-only tree)")
-    return MujocoLeg(mj, data, dof, read_damping, read_floss, err)
+    return MujocoLeg(mj, data, dof, read_damping, read_floss, err, tuple(warnings_))
 
 
 def _inverse(ml: MujocoLeg, q, qd, qdd) -> np.ndarray:
@@ -468,6 +477,8 @@ class Comparison:
         read_damping_agrees, read_friction_agrees: MuJoCo read the URDF's ``<dynamics>``
             as Pinocchio did.
         kinematic_error: largest body-position difference [m] between the engines.
+        tau_c: Coulomb torque per joint [N m].
+        mujoco_warnings: MuJoCo's compile warnings for this URDF.
     """
 
     name: str
@@ -478,6 +489,7 @@ class Comparison:
     read_friction_agrees: bool
     kinematic_error: float
     tau_c: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    mujoco_warnings: tuple[str, ...] = ()
 
     def summary(self) -> pd.DataFrame:
         """Largest difference per part and joint over all frequencies (wide: one row per part)."""
@@ -576,6 +588,8 @@ class Comparison:
                      f"{'yes' if self.read_damping_agrees else 'NO'}, friction "
                      f"{'yes' if self.read_friction_agrees else 'NO'}; bodies coincide to "
                      f"{self.kinematic_error:.2g} m (same joint order and signs).")
+        for w in self.mujoco_warnings:
+            lines.append(f"MuJoCo compile warning: {w}.")
         cs = self.coulomb_summary()
         if cs and np.any(self.tau_c > 0):
             lines.append("")
@@ -649,7 +663,7 @@ def compare_swing(leg: LegModel, omegas=DEFAULT_OMEGAS, n: int = 256, *, traject
     agrees_d = bool(np.allclose(ml.read_damping, leg.viscous, rtol=1e-12, atol=0))
     agrees_f = bool(np.allclose(ml.read_frictionloss, leg.coulomb, rtol=1e-12, atol=0))
     return Comparison(leg.name, tuple(joints), table, checks, agrees_d, agrees_f,
-                      ml.kinematic_error, np.asarray(tau_c, dtype=float))
+                      ml.kinematic_error, np.asarray(tau_c, dtype=float), ml.warnings)
 
 
 def reference_urdf_path(name: str = REFERENCE_ROBOT) -> Path:

@@ -84,6 +84,25 @@ class ViewerError(ExopinError):
     """The meshcat viewer cannot start, bind to the loopback interface, or answer."""
 
 
+def _import_meshcat(with_pinocchio: bool = False):
+    """Import meshcat (and Pinocchio's viewer on it) without pyzmq's deprecation warning.
+
+    meshcat 0.3 imports ``zmq.eventloop.ioloop``, which warns on every pyzmq >= 17.
+    """
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="zmq.eventloop.ioloop is deprecated",
+                                category=DeprecationWarning)
+        import meshcat
+        import meshcat.animation  # noqa: F401
+        import meshcat.geometry  # noqa: F401
+
+        if with_pinocchio:
+            import pinocchio.visualize.meshcat_visualizer  # noqa: F401
+    return meshcat
+
+
 # -- inputs ------------------------------------------------------------------------
 
 @dataclass(frozen=True)
@@ -263,11 +282,6 @@ def load_color(fraction: np.ndarray | float) -> np.ndarray:
     return np.stack([np.interp(f, xs, [s[1][c] for s in LOAD_STOPS]) for c in range(3)], axis=-1)
 
 
-def _rgb_int(rgb) -> int:
-    r, g, b = (int(round(255 * float(np.clip(c, 0, 1)))) for c in rgb[:3])
-    return (r << 16) | (g << 8) | b
-
-
 # -- recording window and static page --------------------------------------------------
 
 class _Node(dict):
@@ -293,7 +307,7 @@ class _Node(dict):
 
 
 def _viewer_js() -> str:
-    import meshcat
+    meshcat = _import_meshcat()
 
     p = Path(meshcat.__file__).resolve().parent / "viewer" / "dist" / "main.min.js"
     try:
@@ -443,7 +457,7 @@ class StaticWindow:
 
 def static_visualizer(title: str = "exopin") -> meshcat.Visualizer:
     """A ``meshcat.Visualizer`` on a :class:`StaticWindow`: no server, no network."""
-    import meshcat
+    meshcat = _import_meshcat()
 
     return meshcat.Visualizer(window=StaticWindow(title))
 
@@ -655,7 +669,8 @@ class MeshcatServer:
 
     def command(self) -> list[str]:
         """The server's command line."""
-        return [sys.executable, "-u", "-c", _SERVER_CODE, str(os.getpid()), self.host,
+        return [sys.executable, "-u", "-W", "ignore::DeprecationWarning", "-c", _SERVER_CODE,
+                str(os.getpid()), self.host,
                 repr(float(self.lifetime or 0.0)), SERVER_MARKER]
 
     def _stderr_tail(self) -> str:
@@ -669,7 +684,7 @@ class MeshcatServer:
 
     def start(self) -> MeshcatServer:
         """Start the server and connect to it (no-op if running)."""
-        import meshcat
+        meshcat = _import_meshcat()
 
         if self.running:
             return self
@@ -688,29 +703,30 @@ class MeshcatServer:
         lines: queue.Queue[str | None] = queue.Queue()
 
         def pump(stream) -> None:  # drain stdout for the server's whole life
-            for raw in iter(stream.readline, b""):
-                lines.put(raw.decode("utf-8", "replace").strip())
+            with contextlib.suppress(OSError, ValueError):  # ValueError: closed by stop()
+                for raw in iter(stream.readline, b""):
+                    lines.put(raw.decode("utf-8", "replace").strip())
             lines.put(None)
 
         threading.Thread(target=pump, args=(self.proc.stdout,), daemon=True).start()
         urls: dict[str, str] = {}
         deadline = time.monotonic() + self.start_timeout
         while len(urls) < 2:
-            left = deadline - time.monotonic()
             try:
-                line = lines.get(timeout=max(0.0, left)) if left > 0 else None
+                line = lines.get(timeout=max(0.0, deadline - time.monotonic()))
             except queue.Empty:
-                line = None
-            if line is None:
-                self.proc.poll()
-                early = self.proc.returncode is not None
                 tail = self._stderr_tail()
                 self.stop()
-                if early:
-                    raise ViewerError("viewer: the meshcat server exited at start-up"
-                                      + (f": {tail}" if tail else ""))
                 raise ViewerError(f"viewer: the meshcat server did not start on {self.host} within "
-                                  f"{self.start_timeout:g} s" + (f" ({tail})" if tail else ""))
+                                  f"{self.start_timeout:g} s" + (f" ({tail})" if tail else "")) from None
+            if line is None:  # its stdout closed: it exited (or is exiting)
+                with contextlib.suppress(subprocess.TimeoutExpired):
+                    self.proc.wait(2.0)
+                code, tail = self.proc.returncode, self._stderr_tail()
+                self.stop()
+                raise ViewerError("viewer: the meshcat server exited at start-up"
+                                  + (f" with status {code}" if code is not None else "")
+                                  + (f": {tail}" if tail else ""))
             for key in ("zmq_url", "web_url"):
                 if line.startswith(key + "="):
                     urls[key] = line.split("=", 1)[1]
@@ -721,7 +737,7 @@ class MeshcatServer:
 
     def visualizer(self) -> meshcat.Visualizer:
         """A ``meshcat.Visualizer`` on this server (started if needed)."""
-        import meshcat
+        meshcat = _import_meshcat()
 
         self.start()
         return meshcat.Visualizer(window=self.window)
@@ -816,6 +832,8 @@ class SwingScene:
 def _placements(leg: LegModel, q: np.ndarray) -> dict[str, np.ndarray]:
     """World placements (n, 4, 4) of every visual geometry object over ``q`` (Pinocchio FK)."""
     import pinocchio as pin
+
+    _import_meshcat(with_pinocchio=True)
     from pinocchio.visualize.meshcat_visualizer import applyScalingOnHomegeneousTransform
 
     model, vm = leg.model, leg.visual_model
@@ -944,6 +962,7 @@ def add_swing(vis: meshcat.Visualizer, swings: LegSwing | Sequence[LegSwing], *,
     Raises:
         TrajectoryError: for inconsistent inputs or option values.
     """
+    _import_meshcat(with_pinocchio=True)
     import meshcat.animation as ma
     import meshcat.geometry as mg
     import pinocchio as pin
@@ -1099,12 +1118,27 @@ def notebook_frame(page: str, height: int = 420):
                 f'<iframe srcdoc="{doc}" style="width: 100%; height: 100%; border: none"></iframe></div>')
 
 
-def server_processes() -> list[int]:
-    """Process ids of running meshcat servers started by :class:`MeshcatServer` (Linux ``/proc``)."""
+def server_processes(parent: int | None = None) -> list[int]:
+    """Process ids of running meshcat servers started by :class:`MeshcatServer` (Linux ``/proc``).
+
+    Args:
+        parent: only those started by this process id (default: any).
+    """
     out = []
     marker = SERVER_MARKER.encode()
     for p in Path("/proc").glob("[0-9]*"):
-        with contextlib.suppress(OSError):
-            if marker in (p / "cmdline").read_bytes().split(b"\0"):
-                out.append(int(p.name))
-    return out
+        try:
+            parts = (p / "cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if marker not in parts:
+            continue
+        if parent is not None:
+            try:
+                started_by = int(parts[parts.index(b"-c") + 2])
+            except (ValueError, IndexError):
+                continue
+            if started_by != parent:
+                continue
+        out.append(int(p.name))
+    return sorted(out)

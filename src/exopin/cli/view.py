@@ -108,6 +108,7 @@ def swings_from_args(args):
 def run(args) -> int:
     import signal
     import sys
+    import threading
 
     from .. import viz
 
@@ -122,7 +123,8 @@ def run(args) -> int:
     def _terminate(signum, frame):  # SIGTERM: leave through the same cleanup as Ctrl-C
         raise KeyboardInterrupt
 
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
     try:
         with viz.MeshcatServer(start_timeout=args.start_timeout) as server:
             vis = server.visualizer()
@@ -137,5 +139,6 @@ def run(args) -> int:
             except KeyboardInterrupt:
                 print("exopin view: stopped", file=sys.stderr, flush=True)
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
     return 0

@@ -4,14 +4,12 @@ from __future__ import annotations
 
 import io
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from .figures import FigureSpec  # noqa: E402
-from .study import FigureData, StudyConfig  # noqa: E402
+from .figures import FigureSpec
+from .study import FigureData, StudyConfig
 
 LABELS = {
     "magnitude_db": "Magnitude torque [dB]",
@@ -39,7 +37,9 @@ def draw(data: FigureData, config: StudyConfig) -> plt.Figure:
         if spec.kind == "minfreq":
             return _draw_minfreq(data)
         rows = len(spec.panels) // 2
-        fig, axes = plt.subplots(rows, 2, figsize=(10, 3.3 * rows + 0.6), squeeze=False)
+        # a Figure outside pyplot: no backend is chosen or switched (a notebook keeps its own)
+        fig = Figure(figsize=(10, 3.3 * rows + 0.6))
+        axes = fig.subplots(rows, 2, squeeze=False)
         w = data.result.omegas
         for ax, panel in zip(axes.flat, spec.panels):
             metric = config.metric_of(panel.quantity)
@@ -65,7 +65,8 @@ def draw(data: FigureData, config: StudyConfig) -> plt.Figure:
 
 def _draw_minfreq(data: FigureData) -> plt.Figure:
     spec = data.spec
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.0))
+    fig = Figure(figsize=(10, 4.0))
+    axes = fig.subplots(1, 2)
     r = np.asarray(spec.factors)
     for j, (ax, joint) in enumerate(zip(axes, ("hip", "knee"))):
         for case in spec.cases:

@@ -114,7 +114,9 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         data = compute_figure(spec, cfg, markers)
         figures[spec.number] = data
         csv = table_bytes(data.frame())
-        digest = hashlib.sha256(csv).hexdigest()
+        # the plot depends on the panel statistics and the markers too, not only on the CSV
+        plotted = f"{cfg.torque_metric}|{cfg.power_metric}|{markers.tolist()!r}".encode()
+        digest = hashlib.sha256(csv + b"\0" + plotted).hexdigest()
         csv_path, png_path, svg_path = (folder / f"{spec.key}.{x}" for x in ("csv", "png", "svg"))
         done = manifest.get(spec.key) == digest and png_path.is_file() and svg_path.is_file()
         if not done:

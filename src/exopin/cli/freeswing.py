@@ -1,0 +1,127 @@
+"""``exopin freeswing``: the unpowered leg released from an angle (forward dynamics)."""
+
+from __future__ import annotations
+
+
+def add_parser(sub, common):
+    p = sub.add_parser(
+        "freeswing", help="free swing of the unpowered leg from a release angle",
+        description="Forward dynamics of the unpowered leg (Pinocchio aba with Je as armature, "
+                    "viscous and Coulomb friction with exact stick-slip events; DOP853, rtol 1e-10) "
+                    "released at rest. Writes t, q_<joint>, qd_<joint> [s, rad, rad/s] and a PNG of "
+                    "the time response; prints the linearised modes, the measured damped frequency "
+                    "and logarithmic decrement of each mode, the stick/slip events and the energy "
+                    "balance.")
+    common.add_design_options(p, urdf_positional=True)
+    p.add_argument("--release-deg", type=common.number("deg"), default=20.0,
+                   help="release angle [deg], in (0, 90] (20)")
+    p.add_argument("--release", choices=("hip", "knee", "mode1", "mode2"), default="hip",
+                   help="release shape: hip raised with the knee straight (default), knee flexed "
+                        "with the thigh vertical, or a linearised mode shape")
+    p.add_argument("--duration", type=common.number("s"), default=10.0, help="simulated time [s] (10)")
+    p.add_argument("--dt", type=common.number("s"), default=1e-3, help="output step [s] (0.001)")
+    p.add_argument("--no-coulomb", action="store_true", help="leave Coulomb friction out")
+    p.add_argument("--no-viscous", action="store_true", help="leave viscous friction out")
+    p.add_argument("--rtol", type=common.number(), default=1e-10, help="integrator rtol (1e-10)")
+    common.add_output(p, help="CSV to write (default: standard output)")
+    p.add_argument("--png", help="PNG of the time response (default: the CSV path with .png; "
+                                 "none when the CSV goes to standard output)")
+    p.add_argument("--no-png", action="store_true", help="do not write the PNG")
+    p.add_argument("--map", metavar="PNG", help="also write the transparency map (natural "
+                   "frequency vs Je and N) to this PNG, and its table beside it as CSV")
+    return p
+
+
+def _summary(sw, lin, meas) -> str:
+    import math
+
+    import numpy as np
+
+    lines = []
+    q0 = np.degrees(np.asarray(sw.settings["q0"]))
+    s = sw.settings
+    fric = [n for n, on in (("Coulomb", s["coulomb"]), ("viscous", s["viscous"])) if on]
+    lines.append(f"free swing of {sw.name}: release {', '.join(f'{n} {v:.3g} deg' for n, v in zip(sw.joint_names, q0))}; "
+                 f"friction {' + '.join(fric) or 'off'}; {s['method']} rtol {s['rtol']:g} atol {s['atol']:g}, "
+                 f"output every {s['dt']:g} s for {s['duration']:g} s")
+    for i in range(len(lin.omega_n)):
+        m = meas[i]
+        lin_txt = (f"omega_d {lin.omega_d[i]:.4f} rad/s, zeta {lin.zeta[i]:.3f}, decrement "
+                   f"{lin.decrement[i]:.4f}" if lin.oscillatory[i] else f"overdamped (zeta {lin.zeta[i]:.3f})")
+        sim_txt = (f"omega_d {m.omega_d:.4f} rad/s, decrement {m.decrement:.4f} ({m.extrema} extrema)"
+                   if math.isfinite(m.omega_d) else f"no oscillation measured ({m.extrema} extrema)")
+        if math.isfinite(m.omega_d) and not m.regular:
+            sim_txt += (f" [irregular extrema, spread {100 * m.spacing_spread:.0f}%: measure this mode "
+                        f"with --release mode{i + 1} at a small --release-deg]")
+        lines.append(f"  mode {i + 1}: linearised omega_n {lin.omega_n[i]:.4f} rad/s, {lin_txt}; "
+                     f"simulated {sim_txt}")
+    if not sw.moved:
+        lines.append("  the leg does not move: static Coulomb friction holds it against gravity at "
+                     "the release angle")
+    if sw.events:
+        kinds = {}
+        for e in sw.events:
+            kinds[e.kind] = kinds.get(e.kind, 0) + 1
+        lines.append("  stick/slip events: " + ", ".join(f"{k} {v}" for k, v in kinds.items())
+                     + (f"; at rest from t = {sw.rest_time:.4g} s" if sw.rest_time is not None else ""))
+    elif sw.rest_time is not None:
+        lines.append(f"  at rest from t = {sw.rest_time:.4g} s")
+    lines.append(f"  energy balance |E + W - E0| / (E0 - V_rest): {sw.energy_drift():.2e}")
+    return "\n".join(lines) + "\n"
+
+
+def _png_bytes(fig) -> bytes:
+    import io
+
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def run(args) -> int:
+    import sys
+    from pathlib import Path
+
+    from ..freeswing import (
+        free_swing,
+        linear_modes,
+        measure_modes,
+        plot_swing,
+        plot_transparency_map,
+        transparency_map,
+    )
+    from ..io import atomic_write, check_output_path, table_bytes, write_table
+
+    from . import Common
+
+    png = None
+    if not args.no_png:
+        if args.png is not None:
+            png = args.png
+        elif args.output is not None:
+            png = str(Path(args.output).with_suffix(".png"))
+    for path in (args.output, png, args.map):
+        if path is not None:
+            check_output_path(path)
+    leg = Common.leg_from_args(args)
+    sw = free_swing(leg, args.release_deg, release=args.release, duration=args.duration, dt=args.dt,
+                    coulomb=not args.no_coulomb, viscous=not args.no_viscous, rtol=args.rtol)
+    lin = linear_modes(leg, damping=not args.no_viscous)
+    meas = measure_modes(sw, modes=lin)
+    df = sw.frame()
+    if args.output is None:
+        sys.stdout.write(table_bytes(df).decode())
+        sys.stderr.write(_summary(sw, lin, meas))
+    else:
+        write_table(df, args.output)
+        sys.stdout.write(_summary(sw, lin, meas))
+    if png is not None:
+        atomic_write(png, _png_bytes(plot_swing(sw, lin)))
+    if args.map is not None:
+        table = transparency_map(leg, release_deg=args.release_deg)
+        atomic_write(args.map, _png_bytes(plot_transparency_map(table, design=leg.design)))
+        write_table(table, str(Path(args.map).with_suffix(".csv")))
+    return 0

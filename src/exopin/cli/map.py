@@ -1,0 +1,166 @@
+"""``exopin map``: a metric over a grid of two design parameters and omega, as a table and heat maps."""
+
+from __future__ import annotations
+
+import math
+import re
+
+_AXIS_SPEC = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_-]*)\s*=\s*(.+?)\s*$")
+FORMS = "NAME=START:STOP:NUM, NAME=START:STOP:NUM:log or NAME=A,B,C"
+
+
+def parse_axis(text: str, *, label: str = "x"):
+    """Parse ``NAME=START:STOP:NUM`` (linear, end points included), ``NAME=START:STOP:NUM:log``
+    (geometric) or ``NAME=A,B,C``; values may carry the parameter's unit (``thigh=300mm:500mm:5``).
+
+    Returns:
+        ``(name, values)``.
+
+    Raises:
+        DesignError: naming the axis option, with the accepted forms and parameters.
+    """
+    import numpy as np
+
+    from ..designmap import AXIS_PARAMETERS, MAX_AXIS_VALUES, check_axis
+    from ..exceptions import DesignError
+    from ..variants import PARAMETERS
+    from . import number
+
+    m = _AXIS_SPEC.match(text or "")
+    if not m:
+        raise DesignError(f"--{label}: must be {FORMS} with NAME one of {', '.join(AXIS_PARAMETERS)}, "
+                          f"got {text!r}")
+    name, spec = m.group(1).replace("-", "_"), m.group(2)
+    if name not in AXIS_PARAMETERS:
+        raise DesignError(f"--{label}: parameter must be one of {', '.join(AXIS_PARAMETERS)}, got {name!r}")
+    unit = PARAMETERS[name]
+    one = number(unit)
+
+    def value(s: str) -> float:
+        try:
+            return float(one(s))
+        except Exception:
+            kind = f"a number, optionally with a unit of {unit}" if unit else "a plain number"
+            raise DesignError(f"{name}: {s.strip()!r} is not a value ({kind})") from None
+
+    if ":" in spec:
+        parts = spec.split(":")
+        log = len(parts) == 4 and parts[3].strip().lower() == "log"
+        if len(parts) not in (3, 4) or (len(parts) == 4 and not log):
+            raise DesignError(f"{name}: a range is START:STOP:NUM or START:STOP:NUM:log, got {spec!r}")
+        a, b = value(parts[0]), value(parts[1])
+        try:
+            k = float(parts[2])
+        except ValueError:
+            k = math.nan
+        if not (math.isfinite(k) and k == int(k) and 1 <= k <= MAX_AXIS_VALUES):
+            raise DesignError(f"{name}: NUM must be an integer in [1, {MAX_AXIS_VALUES}], "
+                              f"got {parts[2].strip()!r}")
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise DesignError(f"{name}: START and STOP must be finite numbers, got {spec!r}")
+        if int(k) > 1 and a == b:
+            raise DesignError(f"{name}: START and STOP must differ when NUM > 1, got {spec!r}")
+        if log and (a <= 0 or b <= 0):
+            raise DesignError(f"{name}: a log range needs START > 0 and STOP > 0, got {spec!r}")
+        vals = np.geomspace(a, b, int(k)) if log else np.linspace(a, b, int(k))
+    else:
+        items = spec.split(",")
+        if any(not s.strip() for s in items):
+            raise DesignError(f"{name}: a list is A,B,C (numbers), got {spec!r}")
+        vals = np.array([value(s) for s in items])
+    return check_axis(name, vals, label=f"--{label}")
+
+
+def _omega_list(text: str):
+    import argparse
+
+    from . import number
+
+    try:
+        return [number("rad/s")(s) for s in text.split(",")]
+    except argparse.ArgumentTypeError as e:
+        raise argparse.ArgumentTypeError(f"a comma-separated list of frequencies: {e}") from None
+
+
+def add_parser(sub, common):
+    from ..metrics import METRICS
+    from ..sweep import ENGINES
+
+    p = sub.add_parser("map", help="design map: a metric over two design parameters and omega",
+                       description="Evaluate one metric for every design of a grid of two design parameters "
+                                   "(applied to the standard design, or to the design options below) at every "
+                                   "frequency; write the tidy table (one row per x, y, omega, joint, with the "
+                                   "optimum per frequency marked), the optima, and a heat-map figure.",
+                       epilog="Axes: NAME=START:STOP:NUM (linear), NAME=START:STOP:NUM:log or NAME=A,B,C, "
+                              "e.g. --x ratio=30:200:50 --y mass_scale=0.5:2:50.")
+    p.add_argument("--x", required=True, metavar="NAME=VALUES", help="first design parameter and its values")
+    p.add_argument("--y", required=True, metavar="NAME=VALUES", help="second design parameter and its values")
+    p.add_argument("--metric", choices=METRICS, default="power_mean_abs", help="metric to map (power_mean_abs)")
+    p.add_argument("--best", choices=("min", "max"), default="min", help="the optimum is the lowest (min) value")
+    p.add_argument("--omega-min", type=common.number("rad/s"), default=0.1, help="lowest omega [rad/s] (0.1)")
+    p.add_argument("--omega-max", type=common.number("rad/s"), default=10.0, help="highest omega [rad/s] (10)")
+    p.add_argument("--n-omega", type=common.number(integer=True), default=100, help="number of frequencies (100)")
+    p.add_argument("--spacing", choices=("linear", "log"), default="linear", help="frequency spacing")
+    common.add_design_options(p)
+    common.add_trajectory_options(p)
+    p.add_argument("--engine", choices=ENGINES, default="regressor",
+                   help="dynamics engine: batched regressor (default), per-sample RNEA reference, or "
+                        "rneaInParallel")
+    common.add_output(p, help="table to write, CSV or Parquet (.parquet); the optima go to <stem>_optimum.csv "
+                              "and the figure to <stem>.png beside it (default: the table to standard output)")
+    p.add_argument("--plot", metavar="FILE", help="figure to write (.png or .svg); default <stem>.png beside -o")
+    p.add_argument("--plot-omega", type=_omega_list, metavar="W1,W2,...",
+                   help="frequencies of the heat-map panels (nearest grid values; default 4 spread over the grid)")
+    p.add_argument("--no-plot", action="store_true", help="write no figure")
+    common.add_quiet(p)
+    return p
+
+
+def run(args) -> int:
+    import sys
+
+    from ..design import EXOROBOWALKER
+    from ..designmap import design_map, optimum_table, plot_design_map
+    from ..exceptions import OutputError
+    from ..io import check_output_path, table_bytes, write_table
+    from ..sweep import omega_grid
+    from ..trajectory import check_samples
+
+    from . import Common
+
+    px, xs = parse_axis(args.x, label="x")
+    py, ys = parse_axis(args.y, label="y")
+    out = check_output_path(args.output) if args.output is not None else None
+    plot = None
+    if not args.no_plot:
+        if args.plot is not None:
+            plot = check_output_path(args.plot, param="plot")
+            if plot.suffix.lower() not in (".png", ".svg"):
+                raise OutputError(f"plot: must end in .png or .svg, got {args.plot!r}")
+        elif out is not None:
+            plot = out.with_suffix(".png")
+    optimum_path = out.with_name(out.stem + "_optimum.csv") if out is not None else None
+    grid = omega_grid(args.omega_min, args.omega_max, args.n_omega, spacing=args.spacing)
+    base = EXOROBOWALKER.renamed(args.name) if getattr(args, "name", None) else EXOROBOWALKER
+    df = design_map(px, xs, py, ys, grid, args.metric, base=base, fixed=Common.design_params(args),
+                    best=args.best, trajectory=Common.trajectory_from_args(args),
+                    samples=check_samples(args.samples), derivative=args.derivative, engine=args.engine,
+                    progress=False if args.quiet else None)
+    opt = optimum_table(df)
+    written = []
+    if out is None:
+        sys.stdout.write(table_bytes(df).decode())
+    else:
+        write_table(df, out)
+        write_table(opt, optimum_path)
+        written += [str(out), str(optimum_path)]
+    if plot is not None:
+        plot_design_map(df, plot, omegas=args.plot_omega)
+        written.append(str(plot))
+    if written:
+        print(f"wrote {', '.join(written)} ({len(xs)} {px} x {len(ys)} {py} x {len(grid)} omega)",
+              file=sys.stderr if out is None else sys.stdout)
+    return 0
+
+
+__all__ = ["add_parser", "run", "parse_axis"]
