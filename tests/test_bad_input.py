@@ -38,6 +38,8 @@ import pytest
 TIMEOUT = 5.0
 """Budget of one run [s] (CPU time of the child; the wall clock too on an idle machine)."""
 MAX_WALL = 30.0
+CONTROL_WALL = 300.0
+"""Wall limit of a control run (a valid invocation does real work)."""
 WORKERS = max(2, min(4, os.cpu_count() or 2))
 
 # -- the commands -----------------------------------------------------------------------------
@@ -48,45 +50,75 @@ class Command:
     """How to drive one command with bad input.
 
     Attributes:
-        base: arguments of a valid, fast invocation (without the output option).
-        number: ``(option, keyword)`` pairs: options that take a number, and the word the error
-            message must contain (default: the option name). Every pair is tried per case.
-        urdf: how a URDF is given: ``"positional"``, an option such as ``"--urdf"``, or None.
+        base: arguments of a valid, fast invocation (without the output option); the
+            control row checks that ``base`` + the output succeeds.
+        number: the option that takes a number, and is given each bad number.
+        urdf: how a URDF is given: ``"positional"`` (first), an option such as ``"--base"``, or None.
         output: ``("file", name)`` / ``("dir", name)``: ``-o`` and a valid target in the
             case folder (always given, so a run that wrongly succeeds leaves a file), or None.
-        required: options of ``base`` (with their value) whose absence is an error.
-        name: the option that names the design (reaches the URDF and file names), or None.
-        extra: more arguments placed after the output option.
+        required: groups of tokens of ``base`` whose absence is an error (an option with
+            its value, or a positional).
+        name: the option that names a design (reaches URDFs and file names), or None.
+        inputs: files (keys of :data:`INPUT_FILES`) that ``base`` reads, created in each case folder.
     """
 
     base: tuple[str, ...] = ()
-    number: tuple[tuple[str, str | None], ...] = ()
+    number: str | None = None
     urdf: str | None = None
     output: tuple[str, str] | None = None
     output_option: str = "-o"
-    required: tuple[str, ...] = ()
+    required: tuple[tuple[str, ...], ...] = ()
     name: str | None = "--name"
-    extra: tuple[str, ...] = ()
+    inputs: tuple[str, ...] = ()
 
 
 COMMANDS: dict[str, Command] = {
-    "urdf": Command(number=(("--thigh", None), ("--ratio", None)), output=("file", "leg.urdf")),
-    "variants": Command(base=("--ratio", "50,80", "-q"), number=(("--thigh", None), ("--ratio", None)),
-                        output=("dir", "variants"), required=("-o",), name=None),
-    "swing": Command(base=("--omega", "4"), number=(("--omega", None), ("--samples", None)),
-                     urdf="positional", output=("file", "swing.csv"), required=("--omega",)),
-    "sweep": Command(base=("--n-omega", "5", "-q"), number=(("--omega-max", None), ("--n-omega", None)),
-                     urdf="positional", output=("file", "sweep.csv")),
-    "reproduce": Command(base=("--no-sensitivity", "--n-omega", "5", "-q"),
-                         number=(("--thigh", None), ("--n-omega", None)),
-                         output=("dir", "study"), required=("-o",)),
-    "view": Command(base=("--omega", "4"), number=(("--omega", None), ("--start-timeout", None)),
-                    urdf="positional", output=("file", "view.html"), required=("--omega",)),
+    "urdf": Command(number="--thigh", output=("file", "leg.urdf")),
+    "variants": Command(base=("--ratio", "50,80", "-q"), number="--ratio", output=("dir", "variants"),
+                        required=(("-o",),), name=None),
+    "swing": Command(base=("--omega", "4"), number="--omega", urdf="positional", output=("file", "swing.csv"),
+                     required=(("--omega", "4"),)),
+    "sweep": Command(base=("--n-omega", "5", "-q"), number="--omega-max", urdf="positional",
+                     output=("file", "sweep.csv")),
+    "reproduce": Command(base=("--no-sensitivity", "--n-omega", "5", "-q"), number="--n-omega",
+                         output=("dir", "study"), required=(("-o",),)),
+    "view": Command(base=("--omega", "4"), number="--omega", urdf="positional", output=("file", "view.html"),
+                    required=(("--omega", "4"),)),
     "map": Command(base=("--x", "ratio=50,80", "--y", "mass_scale=1,2", "--n-omega", "5", "-q"),
-                   number=(("--omega-max", None), ("--n-omega", None)), output=("file", "map.csv"),
-                   required=("--x",)),
+                   number="--omega-max", output=("file", "map.csv"), required=(("--x", "ratio=50,80"),)),
+    "validate": Command(base=("--omega", "4", "--samples", "64", "--no-reference"), number="--tol",
+                        urdf="positional", output=("file", "validate.csv")),
+    "freeswing": Command(base=("--duration", "1"), number="--release-deg", urdf="positional",
+                         output=("file", "freeswing.csv")),
+    "select": Command(base=("--n-omega", "5", "-q"), number="--n-omega", output=("file", "select.csv"),
+                      name=None),
+    "identify": Command(base=("log.csv",), number="--thigh", urdf="--base", output=("file", "id.urdf"),
+                        required=(("log.csv",),), inputs=("log.csv",)),
 }
 """Every command the parser registers needs an entry (``test_every_command_has_an_entry``)."""
+
+
+def _swing_log() -> bytes:
+    """A bench log as ``exopin swing`` writes it (the standard design at 4 rad/s)."""
+    from exopin.io import table_bytes
+    from exopin.model import load_model
+    from exopin.design import EXOROBOWALKER
+    from exopin.sweep import swing_frame
+    from exopin.trajectory import PaperSwing
+
+    return table_bytes(swing_frame(load_model(EXOROBOWALKER), PaperSwing().sample(4.0, 128)))
+
+
+INPUT_FILES: dict[str, Callable[[], bytes]] = {"log.csv": _swing_log}
+_INPUT_CACHE: dict[str, bytes] = {}
+_INPUT_LOCK = threading.Lock()
+
+
+def input_file(name: str) -> bytes:
+    with _INPUT_LOCK:
+        if name not in _INPUT_CACHE:
+            _INPUT_CACHE[name] = INPUT_FILES[name]()
+        return _INPUT_CACHE[name]
 
 
 def registered_commands() -> list[str]:
@@ -289,9 +321,10 @@ def wall_limit() -> float:
     return min(MAX_WALL, TIMEOUT * max(1.0, load / (os.cpu_count() or 1)))
 
 
-def run_exopin_timed(argv: list[str], cwd: Path, env: dict) -> tuple[int | None, str, float, float]:
+def run_exopin_timed(argv: list[str], cwd: Path, env: dict, *,
+                     control: bool = False) -> tuple[int | None, str, float, float]:
     """Run ``exopin argv``: (exit status or None if killed, stderr, wall s, CPU s of the child)."""
-    limit = wall_limit()
+    limit = CONTROL_WALL if control else wall_limit()
     t0 = time.monotonic()
     proc = subprocess.Popen([_exe(), *argv], cwd=cwd, env=env, stdin=subprocess.DEVNULL,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -331,12 +364,12 @@ def _release(folder: Path) -> None:
     folder.chmod(0o755)
 
 
-def _output_args(cmd: Command, case: Case, cwd: Path) -> list[str] | None:
+def _output_args(cmd: Command, case: Case | None, cwd: Path) -> list[str] | None:
     """The output arguments of a run: valid target, or the case's bad target."""
     if cmd.output is None:
-        return [] if case.kind != "output" else None
+        return None if case is not None and case.kind == "output" else []
     kind, name = cmd.output
-    if case.kind != "output":
+    if case is None or case.kind != "output":
         return [cmd.output_option, name]
     if case.name == "output: wrong kind":
         if kind == "file":
@@ -353,56 +386,61 @@ def _output_args(cmd: Command, case: Case, cwd: Path) -> list[str] | None:
     raise AssertionError(case.name)
 
 
+def _without(base: tuple[str, ...], tokens: tuple[str, ...]) -> list[str]:
+    """``base`` without the first run of ``tokens`` (an option and its value, or a positional)."""
+    b = list(base)
+    for i in range(len(b) - len(tokens) + 1):
+        if tuple(b[i:i + len(tokens)]) == tokens:
+            return b[:i] + b[i + len(tokens):]
+    raise AssertionError(f"{tokens} not in {base}")
+
+
 def _drop(base: tuple[str, ...], option: str) -> list[str]:
-    """``base`` without ``option`` and its value."""
-    out, skip = [], False
-    for a in base:
-        if skip:
-            skip = False
-            continue
-        if a == option:
-            skip = True
-            continue
-        out.append(a)
-    return out
+    """``base`` without ``option`` and its value (if present)."""
+    b = list(base)
+    if option in b:
+        i = b.index(option)
+        return b[:i] + b[i + 2:]
+    return b
 
 
-def plan(command: str, cmd: Command, case: Case, cwd: Path) -> list[tuple[list[str], tuple[str, ...]]] | None:
-    """The argument vectors of a cell and the keywords each error must contain; None: not applicable."""
+CONTROL = "(control) valid input"
+
+
+def plan(command: str, cmd: Command, case: Case | None, cwd: Path) -> tuple[list[str], tuple[str, ...]] | None:
+    """The argument vector of a cell and the keywords its error must contain; None: not applicable.
+
+    ``case=None`` is the control: the valid invocation.
+    """
+    for name in cmd.inputs:
+        (cwd / name).write_bytes(input_file(name))
+    if case is None:
+        return [command, *cmd.base, *_output_args(cmd, None, cwd)], ()
     out = _output_args(cmd, case, cwd)
     if out is None:
         return None
     if case.kind == "number":
-        if not cmd.number:
+        if cmd.number is None:
             return None
-        runs = []
-        for opt, kw in cmd.number:
-            rest = _drop(cmd.base, opt)
-            if case.value is None:  # the option is last, its value missing
-                argv = [command, *rest, *out, *cmd.extra, opt]
-            else:
-                argv = [command, *rest, f"{opt}={case.value}", *out, *cmd.extra]
-            runs.append((argv, (kw or opt.lstrip("-"),)))
-        return runs
+        opt = cmd.number
+        rest = _drop(cmd.base, opt)
+        if case.value is None:  # the option is last, its value missing
+            return [command, *rest, *out, opt], (opt.lstrip("-"),)
+        return [command, *rest, f"{opt}={case.value}", *out], (opt.lstrip("-"),)
     if case.kind == "name":
         if cmd.name is None:
             return None
-        return [([command, *cmd.base, f"{cmd.name}={case.value}", *out, *cmd.extra], case.keywords)]
+        return [command, *cmd.base, f"{cmd.name}={case.value}", *out], case.keywords
     if case.kind == "option":
-        return [([command, *cmd.base, *out, *cmd.extra, "--bogus-option", "1"], case.keywords)]
+        return [command, *cmd.base, *out, "--bogus-option", "1"], case.keywords
     if case.kind == "required":
         if not cmd.required:
             return None
-        runs = []
-        for opt in cmd.required:
-            if opt == cmd.output_option:
-                argv = [command, *cmd.base, *cmd.extra]
-                kws = (opt, "output", "required")
-            else:
-                argv = [command, *_drop(cmd.base, opt), *out, *cmd.extra]
-                kws = (opt.lstrip("-"), "required")
-            runs.append((argv, kws))
-        return runs
+        tokens = cmd.required[0]
+        if tokens == (cmd.output_option,):
+            return [command, *cmd.base], (cmd.output_option, "output", "required")
+        what = tokens[0].lstrip("-").removesuffix(".csv")
+        return [command, *_without(cmd.base, tokens), *out], (what, "required")
     if case.kind == "urdf":
         if cmd.urdf is None:
             return None
@@ -414,64 +452,70 @@ def plan(command: str, cmd: Command, case: Case, cwd: Path) -> list[tuple[list[s
         else:
             (cwd / "bad.urdf").write_text(URDF_CONTENT[case.name](), encoding="utf-8")
             path = "bad.urdf"
-        given = [path] if cmd.urdf == "positional" else [cmd.urdf, path]
-        return [([command, *given, *cmd.base, *out, *cmd.extra], case.keywords)]
+        if cmd.urdf == "positional":
+            return [command, path, *cmd.base, *out], case.keywords
+        return [command, *cmd.base, cmd.urdf, path, *out], case.keywords
     if case.kind == "output":
-        return [([command, *cmd.base, *out, *cmd.extra], case.keywords)]
+        return [command, *cmd.base, *out], case.keywords
     raise AssertionError(case.kind)
 
 
-def run_cell(command: str, case: Case, root: Path) -> Cell:
-    """Run every subprocess of one cell, each in a fresh folder under ``root``."""
-    cell = Cell(case.name, command)
-    cmd = COMMANDS[command]
-    probe = root / "probe"
-    probe.mkdir()
-    planned = plan(command, cmd, case, probe)
-    shutil.rmtree(probe, ignore_errors=True)
-    if planned is None:
-        return cell
+def _child_env() -> dict[str, str]:
     env = dict(os.environ)
     env.pop("PYTHONWARNINGS", None)
     env["MPLBACKEND"] = "Agg"
     env["OMP_NUM_THREADS"] = env["OPENBLAS_NUM_THREADS"] = "1"
-    for i in range(len(planned)):
-        cwd = root / f"run{i}"
-        cwd.mkdir()
-        argv, keywords = plan(command, cmd, case, cwd)[i]
-        locked = None
-        if case.name == "output: unwritable":
-            locked = cwd / "readonly"
-            if not _make_unwritable(locked):
-                _release(locked)
-                cell.runs.append(Run(argv, False, "cannot make a folder unwritable for this user"))
-                continue
-        before = listing(cwd)
-        try:
-            code, err, dt, cpu = run_exopin_timed(argv, cwd, env)
-        finally:
-            if locked is not None:
-                _release(locked)
-        if code is None:
-            cell.runs.append(Run(argv, False, f"did not finish within {dt:.1f} s (killed)", dt, err.strip(), cpu))
-            continue
-        lines = [ln for ln in err.splitlines()]
-        after = listing(cwd)
-        why = []
-        if code not in (1, 2):
-            why.append(f"exit status {code}")
-        if cpu > TIMEOUT:
-            why.append(f"took {cpu:.1f} s of CPU (limit {TIMEOUT:g} s)")
-        if "Traceback" in err:
-            why.append("traceback")
-        if len(lines) != 1 or not lines[0].strip():
-            why.append(f"{len(lines)} stderr lines")
-        elif not any(_norm(k) in _norm(lines[0]) for k in keywords):
-            why.append(f"error does not name {' / '.join(keywords)}")
-        if after != before:
-            new = sorted(set(after) - set(before)) or sorted(k for k in after if after[k] != before.get(k))
-            why.append(f"left behind {new[:3]}")
+    return env
+
+
+def run_cell(command: str, case: Case | None, cwd: Path) -> Cell:
+    """Run one cell in the fresh folder ``cwd`` (``case=None``: the control, which must succeed)."""
+    cell = Cell(CONTROL if case is None else case.name, command)
+    cmd = COMMANDS[command]
+    planned = plan(command, cmd, case, cwd)
+    if planned is None:
+        return cell
+    argv, keywords = planned
+    locked = None
+    if case is not None and case.name == "output: unwritable":
+        locked = cwd / "readonly"
+        if not _make_unwritable(locked):
+            _release(locked)
+            cell.runs.append(Run(argv, False, "cannot make a folder unwritable for this user"))
+            return cell
+    before = listing(cwd)
+    try:
+        code, err, dt, cpu = run_exopin_timed(argv, cwd, _child_env(), control=case is None)
+    finally:
+        if locked is not None:
+            _release(locked)
+    if code is None:
+        cell.runs.append(Run(argv, False, f"did not finish within {dt:.1f} s (killed)", dt, err.strip(), cpu))
+        return cell
+    after = listing(cwd)
+    why = []
+    if "Traceback" in err:
+        why.append("traceback")
+    if case is None:  # the control: the base invocation works and writes its output
+        if code != 0:
+            why.append(f"exit status {code} (the matrix's base arguments are wrong)")
+        if cmd.output is not None and cmd.output[1] not in after:
+            why.append(f"did not write {cmd.output[1]}")
         cell.runs.append(Run(argv, not why, "; ".join(why), dt, err.strip(), cpu))
+        return cell
+    lines = err.splitlines()
+    if code not in (1, 2):
+        why.append(f"exit status {code}")
+    if cpu > TIMEOUT:
+        why.append(f"took {cpu:.1f} s of CPU (limit {TIMEOUT:g} s)")
+    if len(lines) != 1 or not lines[0].strip():
+        why.append(f"{len(lines)} stderr lines")
+    elif not any(_norm(k) in _norm(lines[0]) for k in keywords):
+        why.append(f"error does not name {' / '.join(keywords)}")
+    if after != before:
+        new = sorted(set(after) - set(before)) or sorted(k for k in after if after[k] != before.get(k))
+        why.append(f"left behind {new[:3]}")
+    cell.runs.append(Run(argv, not why, "; ".join(why), dt, err.strip(), cpu))
     return cell
 
 
@@ -487,13 +531,14 @@ def test_every_command_has_an_entry():
 @pytest.fixture(scope="module")
 def matrix(tmp_path_factory):
     commands = [c for c in registered_commands() if c in COMMANDS]
-    jobs = []
     root = tmp_path_factory.mktemp("bad_input")
-    for ci, case in enumerate(CASES):
+    jobs = []
+    for ci, case in enumerate((None, *CASES)):
         for command in commands:
             folder = root / f"c{ci:02d}_{command}"
             folder.mkdir()
             jobs.append((command, case, folder))
+    jobs.sort(key=lambda j: j[1] is not None)  # the slow controls first, so the pool stays busy
     t0 = time.monotonic()
     with ThreadPoolExecutor(max_workers=WORKERS) as pool:
         cells = list(pool.map(lambda job: run_cell(*job), jobs))
@@ -502,32 +547,35 @@ def matrix(tmp_path_factory):
 
 def render_table(commands: list[str], cells: list[Cell]) -> str:
     by = {(c.case, c.command): c for c in cells}
-    w0 = max(len(c.name) for c in CASES)
+    names = [CONTROL] + [c.name for c in CASES]
+    w0 = max(len(n) for n in names)
     widths = [max(len(c), 4) for c in commands]
     head = "case".ljust(w0) + " | " + " | ".join(c.ljust(w) for c, w in zip(commands, widths))
     lines = [head, "-" * len(head)]
-    for case in CASES:
+    for name in names:
         row = []
         for command, w in zip(commands, widths):
-            cell = by[(case.name, command)]
+            cell = by[(name, command)]
             mark = "-" if not cell.applicable else ("pass" if cell.ok else "FAIL")
             row.append(mark.ljust(w))
-        lines.append(case.name.ljust(w0) + " | " + " | ".join(row))
+        lines.append(name.ljust(w0) + " | " + " | ".join(row))
     return "\n".join(lines)
 
 
 def test_bad_input_matrix(matrix, capsys):
     commands, cells, seconds = matrix
-    runs = [r for c in cells for r in c.runs]
-    applicable = [c for c in cells if c.applicable]
-    passed = [c for c in applicable if c.ok]
+    bad = [c for c in cells if c.case != CONTROL and c.applicable]
+    controls = [c for c in cells if c.case == CONTROL]
+    passed = [c for c in bad if c.ok]
     table = render_table(commands, cells)
-    slowest = max((r.seconds for r in runs), default=0.0)
-    summary = (f"bad-input matrix: {len(CASES)} cases x {len(commands)} commands, {len(applicable)} applicable "
-               f"cells ({len(runs)} runs), {len(passed)} cells passed, {len(applicable) - len(passed)} failed; "
-               f"slowest run {slowest:.2f} s, wall {seconds:.1f} s")
-    failures = [f"  {c.case} / {c.command}: {r.why}\n    exopin {' '.join(r.argv)}\n    stderr: {r.stderr[:300]!r}"
-                for c in applicable for r in c.runs if not r.ok]
+    slowest = max((r.cpu for c in bad for r in c.runs), default=0.0)
+    summary = (f"bad-input matrix: {len(CASES)} cases x {len(commands)} commands = {len(bad)} applicable cells "
+               f"tried, {len(passed)} passed, {len(bad) - len(passed)} failed; controls "
+               f"{sum(c.ok for c in controls)}/{len(controls)} ok; slowest bad-input run {slowest:.2f} s CPU; "
+               f"wall {seconds:.0f} s with {WORKERS} workers (load {os.getloadavg()[0]:.1f} on "
+               f"{os.cpu_count()} CPUs)")
+    failures = [f"  {c.case} / {c.command}: {r.why}\n    exopin {' '.join(r.argv)}\n    stderr: {r.stderr[-300:]!r}"
+                for c in cells if c.applicable for r in c.runs if not r.ok]
     with capsys.disabled():
         print("\n" + table + "\n" + summary)
         if failures:

@@ -207,6 +207,9 @@ def test_user_trajectory_gives_the_swings_torques(cases, rule, tol):
         moving = np.abs(qd) > 1e-9 * np.abs(qd).max()
         np.testing.assert_array_equal(np.sign(user.qd)[moving], np.sign(qd)[moving])
         assert rel_err(tr.ideal, ref.ideal, axis=0) < tol
+        if rule == "spectral":  # exact reversals come out exactly 0 too, so the totals agree everywhere
+            np.testing.assert_array_equal(np.sign(user.qd), np.sign(ref.samples.qd))
+            assert rel_err(tr.total, ref.total, axis=0) < tol
 
 
 def test_wrong_joint_count_refused(foreign_urdf):

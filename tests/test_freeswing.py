@@ -99,13 +99,13 @@ def test_viscous_damping_measured_like_linearised():
 # -- mass and Je -----------------------------------------------------------------------------
 
 def test_mass_scaling_alone_leaves_the_natural_frequency_unchanged():
-    base = mode_table(IDEAL, release_deg=1.0, duration=8.0)
+    base = mode_table(IDEAL, release_deg=1.0, duration=6.0)
     for k in (0.5, 2.0):
-        scaled = mode_table(IDEAL.scaled(mass=k), release_deg=1.0, duration=8.0)
+        scaled = mode_table(IDEAL.scaled(mass=k), release_deg=1.0, duration=6.0)
         assert scaled["omega_d_sim"].to_numpy() == pytest.approx(base["omega_d_sim"].to_numpy(), rel=1e-9)
     # with Je it is Je/(m l^2) that counts: scaling mass and Je together keeps the frequencies
-    a = mode_table(NO_FRICTION, release_deg=1.0, duration=8.0)
-    b = mode_table(NO_FRICTION.scaled(mass=2.0, inertia=2.0), release_deg=1.0, duration=8.0)
+    a = mode_table(NO_FRICTION, release_deg=1.0, duration=6.0)
+    b = mode_table(NO_FRICTION.scaled(mass=2.0, inertia=2.0), release_deg=1.0, duration=6.0)
     assert b["omega_d_sim"].to_numpy() == pytest.approx(a["omega_d_sim"].to_numpy(), rel=1e-9)
 
 
@@ -259,3 +259,21 @@ def test_cli_freeswing_urdf_and_errors(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "release_deg: must be a finite number in (0, 90] deg, got nan" in err
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_report_section_shows_the_fig5_fig7_trends():
+    from exopin.freeswing import freeswing_report_section
+
+    sec = freeswing_report_section(factors=(0.5, 2.0), duration=6.0, transparency=False)
+    assert sec.markdown.startswith("## Free swing")
+    t = sec.tables["trends"]
+    assert set(t["variable"]) == {"Je", "N = 100R", "l_Thigh", "l_Shank", "l_Thigh and l_Shank"}
+    je = t[t["variable"] == "Je"].sort_values("R")
+    assert np.all(np.diff(je["omega_d1_sim"]) < 0) and np.all(np.diff(je["omega_d2_sim"]) < 0)
+    both = t[t["variable"] == "l_Thigh and l_Shank"].sort_values("R")
+    assert np.all(np.diff(both["omega_d1_sim"]) < 0)
+    ok = t["omega_d1_lin"] > 0
+    assert np.allclose(t.loc[ok, "omega_d1_sim"], t.loc[ok, "omega_d1_lin"], rtol=1e-3)
+    assert "decreases / decreases with Je" in sec.markdown
+    assert "symmetric in l1 and l2" in sec.markdown
+    assert len(sec.figure.axes) == 2

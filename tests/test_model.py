@@ -10,7 +10,7 @@ import pytest
 
 import test_closed_form as cf
 from conftest import leg_params, random_design
-from exopin.design import EXOROBOWALKER
+from exopin.design import EXOROBOWALKER, LegDesign
 from exopin.exceptions import TrajectoryError, URDFError
 from exopin.model import check_structure, load_model
 from exopin.urdf import render_urdf, write_urdf
@@ -106,7 +106,7 @@ def test_ideal_model(rng):
 
 
 def test_gravity_follows_design():
-    leg = load_model(EXOROBOWALKER.__class__(gravity=0.0, name="space"))
+    leg = load_model(LegDesign(gravity=0.0, name="space"))
     assert leg.gravity == 0.0
     g = pin.computeGeneralizedGravity(leg.model, leg.data(), np.array([0.5, 0.3]))
     np.testing.assert_array_equal(g, 0.0)

@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from exopin.design import EXOROBOWALKER, Actuator, LegDesign
+from exopin.design import EXOROBOWALKER
 from exopin.model import load_model
 from exopin.trajectory import Samples
 from exopin.validate import (
@@ -24,6 +24,7 @@ from exopin.validate import (
     import_mujoco,
     mujoco_leg,
     reference_leg,
+    reference_urdf_path,
     relative_difference,
     validate,
     with_mujoco_compiler,
@@ -79,37 +80,26 @@ def test_stiffer_friction_constraint_shrinks_the_coulomb_band():
     assert stiff.max_exact_rel() < TOL
 
 
-def _random_design(rng, i: int) -> LegDesign:
-    def act(name, joint):
-        kw = dict(name=name, mass=float(rng.uniform(0.2, 5.0)), ratio=float(rng.uniform(30, 200)),
-                  friction=bool(rng.integers(0, 2)))
-        if joint and rng.random() < 0.7:
-            kw["je"] = float(rng.choice([0.0, rng.uniform(0.0, 2.0)]))
-        return Actuator(**kw)
+def test_random_designs_agree_to_1e8_on_random_states(rng):
+    from conftest import random_design, random_states
 
-    return LegDesign(thigh=float(rng.uniform(0.1, 0.8)), shank=float(rng.uniform(0.1, 0.8)),
-                     hip=act("hip", True), knee=act("knee", True), ankle=act("ankle", False),
-                     name=f"random{i}")
-
-
-def test_random_designs_agree_to_1e8_on_random_states():
-    rng = np.random.default_rng(20240608)
     worst = 0.0
     for i in range(12):
-        leg = load_model(_random_design(rng, i))
-        n = 40
-        q = rng.uniform(-np.pi, np.pi, (n, 2))
-        qd = rng.uniform(-8, 8, (n, 2))
-        qdd = rng.uniform(-60, 60, (n, 2))
-        s = Samples(1.0, np.arange(n, dtype=float), q, qd, qdd)
+        leg = load_model(random_design(rng, f"rand{i}", gravity=bool(i % 2)))
+        q, qd, qdd = random_states(rng, 40)
+        s = Samples(1.0, np.arange(len(q), dtype=float), q, qd, qdd)
         mjp, pp = compare_samples(leg, s, mujoco_leg(leg))
         floor = 1e-6 * np.max(np.abs(pp["rigid_total"]), axis=0)
         for part in EXACT_PARTS:
             _, _, rel = relative_difference(mjp[part], pp[part], floor=floor)
             worst = max(worst, float(rel.max()))
-        # the Coulomb part is tau_c sgn(qd) wherever MuJoCo's soft law is saturated
+        # the Coulomb part is MuJoCo's soft law, to rounding
         assert np.max(np.abs(mjp["coulomb"] - mjp["soft"].predicted)) < 1e-9
     assert worst < TOL
+
+
+def test_reference_urdf_is_found_through_the_package(foreign_urdf):
+    assert reference_urdf_path() == foreign_urdf.resolve()
 
 
 def test_reference_double_pendulum_through_the_same_pipeline():
@@ -148,7 +138,7 @@ def test_missing_mujoco_gives_a_clear_error(monkeypatch):
 
 def test_relative_difference_floor_and_zero_parts():
     a = np.zeros((3, 2))
-    d, s, r = relative_difference(a, a)
+    _d, _s, r = relative_difference(a, a)
     assert np.all(r == 0)
     b = a.copy()
     b[0, 0] = 1e-16

@@ -373,7 +373,9 @@ class Combination:
         eta = self.efficiency or 1.0
         motor = (self.motor.peak_torque if which == "peak" else self.motor.rated_torque) * self.ratio * eta
         g = self.gear.per_ratio(f"{which}_torque", self.ratio)
-        return "gear rating" if g is not None and g < motor else "motor x N" + (" x efficiency" if self.efficiency else "")
+        if g is not None and g < motor:
+            return "gear rating"
+        return "motor x N" + (" x efficiency" if self.efficiency else "")
 
     @property
     def placeholders(self) -> tuple[str, ...]:
@@ -513,7 +515,8 @@ def _motor(table: Mapping[str, Any], index: int, source: str) -> Motor:
     gears = table.get("gears", [])
     if isinstance(gears, str) or not isinstance(gears, Sequence) or not all(isinstance(g, str) for g in gears):
         raise where.err("gears", f"must be a list of gear names, got {gears!r}")
-    return Motor(name=name, gears=tuple(gears), description=_text(table.get("description", ""), where=where, fld="description"),
+    return Motor(name=name, gears=tuple(gears),
+                 description=_text(table.get("description", ""), where=where, fld="description"),
                  source=_text(table.get("source", ""), where=where, fld="source"),
                  placeholder=_placeholders(table.get("placeholder"), MOTOR_FIELDS, table, where=where),
                  illustrative=table.get("placeholder") is True,

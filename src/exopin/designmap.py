@@ -18,7 +18,9 @@ memory stays bounded by :data:`MAX_CELLS`.
 
 from __future__ import annotations
 
+import contextlib
 import io
+import itertools
 import warnings
 from collections.abc import Mapping
 from typing import Any
@@ -86,6 +88,35 @@ def _check_metric(metric: str) -> str:
     return metric
 
 
+def _check_fixed(fixed: Mapping[str, Any] | None, *axes: str) -> dict[str, Any]:
+    fixed = {k: v for k, v in (fixed or {}).items() if v is not None}
+    for p in axes:
+        if p in fixed:
+            raise DesignError(f"{p}: is a map axis; do not also give it as a fixed design parameter")
+    return fixed
+
+
+def _iter_designs(base: LegDesign, param_x: str, xs, param_y: str, ys, fixed: dict[str, Any]):
+    for i, x in enumerate(xs):
+        for j, y in enumerate(ys):
+            yield apply_params(base, {**fixed, param_x: float(x), param_y: float(y)}).renamed(f"map_{i}_{j}")
+
+
+@contextlib.contextmanager
+def _one_warning():
+    """Collect the ExopinWarnings of a block (one per design and joint) and report the first once."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ExopinWarning)
+        yield
+    msgs = list(dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, ExopinWarning)))
+    if msgs:
+        more = f" ({len(msgs)} distinct warnings, this is the first)" if len(msgs) > 1 else ""
+        warnings.warn(f"design map: {msgs[0]}{more}", ExopinWarning, stacklevel=4)
+    for w in caught:
+        if not issubclass(w.category, ExopinWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+
+
 def build_designs(base: LegDesign, param_x: str, xs: np.ndarray, param_y: str, ys: np.ndarray,
                   fixed: Mapping[str, Any] | None = None) -> list[LegDesign]:
     """The grid's designs, x-major (``designs[i * len(ys) + j]`` has ``xs[i]``, ``ys[j]``).
@@ -98,25 +129,9 @@ def build_designs(base: LegDesign, param_x: str, xs: np.ndarray, param_y: str, y
     Raises:
         DesignError: for an axis that is also fixed, or a value out of range.
     """
-    fixed = {k: v for k, v in (fixed or {}).items() if v is not None}
-    for p in (param_x, param_y):
-        if p in fixed:
-            raise DesignError(f"{p}: is a map axis; do not also give it as a fixed design parameter")
-    designs = []
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", ExopinWarning)
-        for i, x in enumerate(xs):
-            for j, y in enumerate(ys):
-                d = apply_params(base, {**fixed, param_x: float(x), param_y: float(y)})
-                designs.append(d.renamed(f"map_{i}_{j}"))
-    msgs = list(dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, ExopinWarning)))
-    if msgs:
-        more = f" (and {len(msgs) - 1} similar)" if len(msgs) > 1 else ""
-        warnings.warn(f"design map: {msgs[0]}{more}", ExopinWarning, stacklevel=3)
-    for w in caught:
-        if not issubclass(w.category, ExopinWarning):
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    return designs
+    fixed = _check_fixed(fixed, param_x, param_y)
+    with _one_warning():
+        return list(_iter_designs(base, param_x, xs, param_y, ys, fixed))
 
 
 def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metric: str = "power_mean_abs",
@@ -170,19 +185,27 @@ def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metr
     if nx * ny * W > MAX_CELLS:
         raise DesignError(f"map size: designs x frequencies must be at most {MAX_CELLS}, got "
                           f"{nx} x {ny} x {W} = {nx * ny * W}; use fewer values or frequencies")
-    designs = build_designs(base, param_x, xs, param_y, ys, fixed)
-    values = None
-    joints: tuple[str, ...] = ()
+    fixed = _check_fixed(fixed, param_x, param_y)
     kw = dict(trajectory=trajectory, samples=samples, derivative=derivative, engine=engine,
               progress=progress)
     if db_reference is not None:
         kw["db_reference"] = db_reference
-    for start in range(0, len(designs), DESIGN_BLOCK):
-        res = evaluate(designs[start:start + DESIGN_BLOCK], w, **kw)
-        if values is None:
-            joints = res.joints
-            values = np.empty((len(designs), W, len(joints)))
-        values[start:start + DESIGN_BLOCK] = res.values[metric]
+    values = None
+    joints: tuple[str, ...] = ()
+    with _one_warning():
+        # the grid's corners first: a value out of range fails before any computation
+        corners = [(x, y) for x in {xs.min(), xs.max()} for y in {ys.min(), ys.max()}]
+        for x, y in corners:
+            apply_params(base, {**fixed, param_x: float(x), param_y: float(y)})
+        # designs are built block by block (a million LegDesign objects would not fit)
+        designs = _iter_designs(base, param_x, xs, param_y, ys, fixed)
+        for start in range(0, nx * ny, DESIGN_BLOCK):
+            block = list(itertools.islice(designs, DESIGN_BLOCK))
+            res = evaluate(block, w, **kw)
+            if values is None:
+                joints = res.joints
+                values = np.empty((nx * ny, W, len(joints)))
+            values[start:start + len(block)] = res.values[metric]
     assert values is not None
     J = len(joints)
     grid = values.reshape(nx * ny, W, J)

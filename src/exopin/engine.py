@@ -23,7 +23,9 @@ the two agree to rounding (tests check 1e-9 relative).
 
 from __future__ import annotations
 
+import os
 from collections import OrderedDict
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
@@ -41,6 +43,8 @@ METRIC_BLOCK = 1 << 17
 passes of the metric kernel over one block stay in the L2 cache."""
 METRIC_GROUP = 512
 """Variants whose unit-frequency parts :meth:`Basis.metric_chunks` holds at once."""
+METRIC_THREADS: int | None = None
+"""Threads of :meth:`Basis.metric_chunks` (None: the CPUs this process may use, at most 4)."""
 BASIS_CACHE_SIZE = 64
 """Regressor bases :meth:`Basis.for_design` keeps (least recently used dropped)."""
 BASIS_CACHE_MAX_ELEMENTS = 1_000_000
@@ -75,6 +79,18 @@ class Params:
         """Concatenate variants."""
         return Params(*(np.concatenate([getattr(p, f) for p in items], axis=0)
                         for f in ("inertial", "armature", "coulomb", "viscous")))
+
+
+def _metric_threads(threads: int | None) -> int:
+    if threads is None:
+        threads = METRIC_THREADS
+    if threads is None:
+        try:
+            threads = len(os.sched_getaffinity(0))
+        except (AttributeError, OSError):  # pragma: no cover - non-Linux
+            threads = os.cpu_count() or 1
+        threads = min(4, threads)
+    return max(1, int(threads))
 
 
 def model_params(leg: LegModel) -> Params:
@@ -236,7 +252,7 @@ class Basis:
             yield sl, self.evaluate(sub, w)
 
     def metric_chunks(self, params: Params, omegas, *, block: int = METRIC_BLOCK,
-                      group: int = METRIC_GROUP):
+                      group: int = METRIC_GROUP, threads: int | None = None):
         r"""Yield ``(slice, metrics)``: every :data:`~exopin.metrics.METRICS` of a group of variants.
 
         The fast path of :func:`exopin.sweep.evaluate`; the same numbers as
@@ -253,10 +269,15 @@ class Basis:
         row of ``params.inertial`` in the group (a design map of ratios x masses
         has as many ideal pendulums as masses).
 
+        Blocks are spread over ``threads`` threads (default :data:`METRIC_THREADS`,
+        else the CPUs this process may use, at most 4) when there are enough of them.
+
         Yields:
             ``(slice, dict)``: the variants' slice of ``params`` and metric -> (d, W, nv).
         """
         from .metrics import METRICS
+
+        nthreads = _metric_threads(threads)
 
         w = np.asarray(omegas, dtype=float)
         ph = self.phase
@@ -288,8 +309,11 @@ class Basis:
             dyn = pi @ ymc  # (d, nv*n), joint-major
             grav = pi @ yg
             # ideal pendulum of each distinct body-parameter row
-            uniq, inv = np.unique(pi, axis=0, return_inverse=True)
-            inv = np.asarray(inv).reshape(-1)
+            if d == 1:
+                uniq, inv = pi, np.zeros(1, dtype=int)
+            else:
+                uniq, inv = np.unique(pi, axis=0, return_inverse=True)
+                inv = np.asarray(inv).reshape(-1)
             xi = np.stack([uniq @ ymc, uniq @ yg], axis=1)  # (u, 2, nv*n)
             ideal_p2p = np.empty((len(uniq), W, nv))
             for ds, ws in blocks(len(uniq)):
@@ -300,14 +324,16 @@ class Basis:
                           np.repeat(params.viscous[sl], n, axis=1) * s1.reshape(per_w),
                           grav + np.repeat(params.coulomb[sl], n, axis=1) * sgn], axis=1)  # (d, 3, nv*n)
             out = {m: np.empty((d, W, nv)) for m in METRICS}
-            for ds, ws in blocks(d):
+
+            def work(ds: slice, ws: slice, x=x, out=out, inv=inv, ideal_p2p=ideal_p2p) -> None:
                 t = np.matmul(vand[ws], x[ds]).reshape(ds.stop - ds.start, -1, nv, n)
                 tmax, tmin = t.max(axis=-1), t.min(axis=-1)
                 tsq = np.einsum("...k,...k->...", t, t)
                 np.multiply(t, s1, out=t)  # P / omega
-                pmax, pmin, psum = t.max(axis=-1), t.min(axis=-1), t.sum(axis=-1)
+                psum = t.sum(axis=-1)
                 psq = np.einsum("...k,...k->...", t, t)
-                pabs = np.abs(t, out=t).sum(axis=-1)
+                np.abs(t, out=t)
+                pabs, ppeak = t.sum(axis=-1), t.max(axis=-1)
                 ww = wv[:, ws]
                 with np.errstate(divide="ignore", invalid="ignore"):
                     out["magnitude_db"][ds, ws] = 20.0 * np.log10((tmax - tmin) / ideal_p2p[inv[ds], ws])
@@ -315,9 +341,19 @@ class Basis:
                 out["torque_peak"][ds, ws] = np.maximum(tmax, -tmin)
                 out["torque_p2p"][ds, ws] = tmax - tmin
                 out["power_rms"][ds, ws] = ww * np.sqrt(psq / n)
-                out["power_peak"][ds, ws] = ww * np.maximum(pmax, -pmin)
+                out["power_peak"][ds, ws] = ww * ppeak
                 out["power_mean_abs"][ds, ws] = ww * (pabs / n)
                 out["power_mean"][ds, ws] = ww * (psum / n)
+
+            todo = list(blocks(d))
+            if nthreads > 1 and len(todo) >= 2 * nthreads:
+                # NumPy releases the GIL in the products and reductions; blocks write disjoint slices
+                with ThreadPoolExecutor(nthreads) as ex:
+                    for _ in ex.map(lambda b: work(*b), todo):
+                        pass
+            else:
+                for ds, ws in todo:
+                    work(ds, ws)
             yield sl, out
 
 
@@ -342,11 +378,12 @@ IDEAL_P2P = "ideal_p2p"
 class MetricCurve:
     r"""One variant's metric as a function of frequency, for many cheap calls (minimum searches).
 
-    The unit-frequency terms are precomputed joint-major,
-    :math:`\tau(\omega) = \omega^2 A + \omega B + C` and
-    :math:`\hat\tau(\omega) = \omega^2 \hat A + G` (:meth:`Basis.metric_chunks`), so a
-    call at one frequency is a handful of operations on (nv, n) arrays. Same
-    numbers as ``period_metrics`` of :func:`evaluate_parts` to rounding.
+    The unit-frequency terms are precomputed joint-major and stacked,
+    :math:`\tau(\omega) = [\omega^2, \omega, 1]\,[A; B; C]` and
+    :math:`\hat\tau(\omega) = [\omega^2, \omega, 1]\,[\hat A; 0; G]`
+    (:meth:`Basis.metric_chunks`), so a call is one small matrix product and a few
+    reductions over the contiguous sample axis. Same numbers as
+    ``period_metrics`` of :func:`evaluate_parts` to rounding.
 
     Args:
         basis: the variant's kinematics basis.
@@ -365,51 +402,54 @@ class MetricCurve:
         if metric not in METRICS and metric != IDEAL_P2P:
             raise TrajectoryError(f"metric: must be one of {', '.join(METRICS + (IDEAL_P2P,))}, got {metric!r}")
         self.metric = metric
-        self.n = basis.phase.q.shape[0]
-        a, self.b, self.c, self.a_ideal, self.g = self._terms(basis, params)
-        self.a = a
-        self.s1 = np.ascontiguousarray(basis.phase.s1.T)
-        if reference is not None:
-            _, _, _, self.ref_a, self.ref_g = self._terms(*reference)
+        self.n, self.nv = basis.phase.q.shape
+        total, ideal = self._terms(basis, params)
+        if metric == IDEAL_P2P:
+            self.x = ideal[None]
+        elif metric == "magnitude_db":
+            ref = self._terms(*reference)[1] if reference is not None else ideal
+            self.x = np.stack([total, ref])  # (2, 3, nv*n): the torque and the ideal it divides by
         else:
-            self.ref_a, self.ref_g = self.a_ideal, self.g
+            self.x = total
+        self.s1 = np.ascontiguousarray(basis.phase.s1.T)
 
     @staticmethod
-    def _terms(basis: Basis, params: Params):
+    def _terms(basis: Basis, params: Params) -> tuple[np.ndarray, np.ndarray]:
+        """``[A; B; C]`` and ``[A_ideal; 0; G]``, each (3, nv*n) joint-major."""
         ph = basis.phase
         pi = params.inertial[0]
-        dyn = np.ascontiguousarray(((basis.ym + basis.yc) @ pi).T)  # (nv, n)
-        grav = np.ascontiguousarray((basis.yg @ pi).T)
+        dyn = ((basis.ym + basis.yc) @ pi).T  # (nv, n)
+        grav = (basis.yg @ pi).T
         s1, s2 = ph.s1.T, ph.s2.T
         arm, tc, b = (x[0][:, None] for x in (params.armature, params.coulomb, params.viscous))
-        return dyn + arm * s2, b * s1, grav + tc * np.sign(s1), dyn, grav
+        total = np.stack([dyn + arm * s2, b * s1, grav + tc * np.sign(s1)]).reshape(3, -1)
+        ideal = np.stack([dyn, np.zeros_like(dyn), grav]).reshape(3, -1)
+        return np.ascontiguousarray(total), np.ascontiguousarray(ideal)
 
     def __call__(self, omegas) -> np.ndarray:
         """The metric at ``omegas`` [rad/s], shape (W, nv)."""
-        w = np.atleast_1d(np.asarray(omegas, dtype=float))
-        if w.size == 1:  # the minimum search's case: plain scalars, no broadcasting
+        w = np.atleast_1d(np.asarray(omegas, dtype=float)).reshape(-1)
+        if len(w) == 1:  # the minimum search's case
             x = float(w[0])
-            return self._metric(x * x, x, lambda a, b, c: (x * x) * a + x * b + c)[None]
-        w2, w1 = (w * w)[:, None, None], w[:, None, None]
-        return self._metric(w2, w1, lambda a, b, c: w2 * a + w1 * b + c)
-
-    def _metric(self, w2, w1, combine) -> np.ndarray:
+            vand = np.array([[x * x, x, 1.0]])
+        else:
+            vand = np.empty((len(w), 3))  # [w^2, w, 1]
+            vand[:, 0], vand[:, 1], vand[:, 2] = w * w, w, 1.0
+        t = (vand @ self.x).reshape(self.x.shape[:-2] + (len(w), self.nv, self.n))
         m, n = self.metric, self.n
         if m == IDEAL_P2P:
-            t = combine(self.a_ideal, 0.0, self.g)
-            return t.max(axis=-1) - t.min(axis=-1)
-        t = combine(self.a, self.b, self.c)
+            return t[0].max(axis=-1) - t[0].min(axis=-1)
         if m == "magnitude_db":
-            r = combine(self.ref_a, 0.0, self.ref_g)
+            amp = t.max(axis=-1) - t.min(axis=-1)
             with np.errstate(divide="ignore", invalid="ignore"):
-                return 20.0 * np.log10((t.max(axis=-1) - t.min(axis=-1)) / (r.max(axis=-1) - r.min(axis=-1)))
+                return 20.0 * np.log10(amp[0] / amp[1])
         if m == "torque_rms":
             return np.sqrt(np.einsum("...k,...k->...", t, t) / n)
         if m == "torque_peak":
             return np.maximum(t.max(axis=-1), -t.min(axis=-1))
         if m == "torque_p2p":
             return t.max(axis=-1) - t.min(axis=-1)
-        p = t * (w1 * self.s1)
+        p = t * (w[:, None, None] * self.s1)
         if m == "power_rms":
             return np.sqrt(np.einsum("...k,...k->...", p, p) / n)
         if m == "power_peak":

@@ -235,6 +235,11 @@ def linear_modes(leg: LegModel | LegDesign | str | None = None, *, damping: bool
                  armature: bool = True) -> LinearModes:
     """Natural frequencies, damped frequencies, damping ratios and decrements about hanging.
 
+    The linearisation is about ``q = 0``, the hanging rest of an exopin leg. For a URDF
+    whose ``q = 0`` is not a stable equilibrium (e.g. example-robot-data's upright
+    ``double_pendulum_simple``) ``K`` is not positive definite: ``omega_n`` is clipped to 0
+    and the modes come out non-oscillatory (``zeta = inf``).
+
     Args:
         leg: a LegModel, a design, a URDF path/text, or None (standard design).
         damping: include the viscous ``b`` (otherwise ``omega_d = omega_n``, ``zeta = 0``).
@@ -514,7 +519,7 @@ def simulate(leg: LegModel | LegDesign | str | None, q0=None, qd0=None, *, durat
         raise SimulationError(f"q0, qd0: must be {nv} finite numbers each [rad, rad/s]")
 
     dyn = _Dynamics(leg, coulomb, viscous)
-    n_out = int(math.floor(duration / dt + 1e-9)) + 1
+    n_out = math.floor(duration / dt + 1e-9) + 1
     t_out = np.arange(n_out) * dt
     Y = np.empty((n_out, 2 * nv + 1))
     stuck_out = np.zeros((n_out, nv), dtype=bool)
@@ -886,7 +891,7 @@ def transparency_map(leg: LegModel | LegDesign | str | None = None, je=None, rat
 
 
 def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXOROBOWALKER,
-                          simulated: pd.DataFrame | None = None, ax=None) -> matplotlib.figure.Figure:
+                          simulated: pd.DataFrame | None = None) -> matplotlib.figure.Figure:
     """The transparency map: damped natural frequency of each mode over (N, Je).
 
     Panels (a), (b): filled contours of ``omega_d`` of modes 1 and 2 (grey where the
@@ -921,7 +926,7 @@ def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXO
             eq1 = table.groupby("ratio")["je_eq1"].first().reindex(nn)
             ok = eq1.values <= je.max()
             axp.plot(nn[ok], eq1.values[ok], "w--", lw=1.5, label="eq. 1: $J_e = J_{rot} N^2$")
-        gap = (first_n[f"omega_n2"] - first_n[f"omega_n1"]).to_numpy()
+        gap = (first_n["omega_n2"] - first_n["omega_n1"]).to_numpy()
         j_veer = je[int(np.argmin(gap))]
         if 0 < j_veer < je.max():
             axp.axhline(j_veer, color="w", ls=":", lw=1, label=f"modes veer (Je = {j_veer:.2g})")
@@ -985,7 +990,6 @@ def plot_swing(swing: FreeSwing, modes: LinearModes | None = None, *, title: str
                                  color=f"C{i}", alpha=0.12, lw=0, label=f"{n} stuck")
     axes[0].set_ylabel("angle [deg]")
     axes[1].set_ylabel("velocity [rad/s]")
-    e0 = swing.energy[0]
     axes[2].plot(swing.t, swing.energy - swing.rest_energy, label="E (above hanging rest)")
     axes[2].plot(swing.t, swing.dissipated, label="dissipated W")
     axes[2].plot(swing.t, swing.energy + swing.dissipated - swing.rest_energy, "k:",
@@ -1002,7 +1006,6 @@ def plot_swing(swing: FreeSwing, modes: LinearModes | None = None, *, title: str
     if modes is not None:
         sub += "; linearised omega_d = " + ", ".join(f"{w:.3g}" for w in modes.omega_d) + " rad/s"
     fig.suptitle(f"{head}\n{sub}", fontsize=10)
-    del e0
     return fig
 
 
@@ -1024,11 +1027,19 @@ def freeswing_frames(leg: LegModel | LegDesign | str | None = None, release_deg:
 
 @dataclass(frozen=True)
 class ReportSection:
-    """A report section: markdown, its figure, and the tables behind it."""
+    """A report section: markdown, its main figure, every figure by name, and the tables.
+
+    Attributes:
+        markdown: the section text (markdown, starts with a ``##`` heading).
+        figure: the main figure (Figs. 5 and 7 trends).
+        tables: DataFrames behind it (``trends``; ``modes`` and ``map`` with ``transparency``).
+        figures: every figure by name (``trends``, ``transparency_map``, ``release``).
+    """
 
     markdown: str
     figure: Any
     tables: dict[str, Any]
+    figures: dict[str, Any] = field(default_factory=dict)
 
 
 def _trend_rows(cases: dict[str, LegDesign], release_deg: float, duration: float):
@@ -1058,7 +1069,8 @@ def _same(table, a: str, b: str) -> bool:
 
 def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
                              factors=(0.5, 0.7071, 1.0, 1.4142, 2.0),
-                             release_deg: float = 1.0, duration: float = 10.0) -> ReportSection:
+                             release_deg: float = 1.0, duration: float = 10.0,
+                             transparency: bool = True) -> ReportSection:
     """The free-swing section of ``exopin reproduce``: simulated natural frequencies against
     the trends of the paper's Figs. 5 and 7.
 
@@ -1069,8 +1081,13 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
     where the case has friction) is simulated and its measured damped frequency compared
     with the linearised one. Fig. 5 is the Je row at R = 0.5, 1, 2.
 
+    With ``transparency`` (default) the section also carries the transparency map
+    (:func:`transparency_map`, :func:`plot_transparency_map`), the simulated-vs-linearised
+    table over Je x {0, 0.5, 1, 2} and N = 50, 100, 160 (:func:`compare_designs`), and the
+    20 deg release of ``base`` and of its N = 50 variant with every friction on.
+
     Returns:
-        a :class:`ReportSection` (markdown, a matplotlib figure, the table).
+        a :class:`ReportSection`.
     """
     import matplotlib
 
@@ -1134,10 +1151,10 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
             "overdamped" if z >= 1 else f"omega_d = {w:.3f} rad/s" for z, w in zip(lm.zeta, lm.omega_d))
         + ").",
         "",
-        f"Small release (each mode released in its own shape, {release_deg:g} deg, {duration:g} s, "
+        (f"Small release (each mode released in its own shape, {release_deg:g} deg, {duration:g} s, "
         "Coulomb off, viscous as in each case): the measured damped frequency of each mode "
         "against the linearised one; "
-        f"largest relative difference {errs[0]:.1e} (mode 1), {errs[1]:.1e} (mode 2).",
+        f"largest relative difference {errs[0]:.1e} (mode 1), {errs[1]:.1e} (mode 2)."),
         "",
         "| variable | R | mode 1 sim [rad/s] | mode 1 lin | mode 2 sim | mode 2 lin |",
         "|---|---|---|---|---|---|",
@@ -1154,30 +1171,95 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
     md += [
         "",
         "Trends (mode 1 / mode 2) against the paper:",
-        f"- Fig. 5 / Fig. 7 Je: natural frequency {trend('Je', 'omega_d1_sim')} / "
+        (f"- Fig. 5 / Fig. 7 Je: natural frequency {trend('Je', 'omega_d1_sim')} / "
         f"{trend('Je', 'omega_d2_sim')} with Je (paper: \"the natural oscillation frequency of the "
-        "system decreases as the joint apparent inertia increases\").",
-        f"- Fig. 7 lengths: {trend('l_Thigh and l_Shank', 'omega_d1_sim')} / "
+        "system decreases as the joint apparent inertia increases\")."),
+        (f"- Fig. 7 lengths: {trend('l_Thigh and l_Shank', 'omega_d1_sim')} / "
         f"{trend('l_Thigh and l_Shank', 'omega_d2_sim')} with both lengths, "
         f"{trend('l_Thigh', 'omega_d1_sim')} / {trend('l_Thigh', 'omega_d2_sim')} with the thigh, "
         f"{trend('l_Shank', 'omega_d1_sim')} / {trend('l_Shank', 'omega_d2_sim')} with the shank "
-        "(paper: longer links lower the resonant frequency).",
-        f"- Fig. 7 friction (N = 100R, Je = 0): the damped frequency {trend('N = 100R', 'omega_d1_sim')} / "
+        "(paper: longer links lower the resonant frequency)."),
+        (f"- Fig. 7 friction (N = 100R, Je = 0): the damped frequency {trend('N = 100R', 'omega_d1_sim')} / "
         f"{trend('N = 100R', 'omega_d2_sim')} with N: friction only damps the swing (viscous b(N) "
         "lowers omega_d = omega_n sqrt(1 - zeta^2); Coulomb tau_c(N) stops it). The paper's rising "
         "knee minimum-torque frequency with N is therefore not a resonance shift, as the paper "
-        "itself argues (friction braking the thigh's inertial and Coriolis effect on the shank).",
+        "itself argues (friction braking the thigh's inertial and Coriolis effect on the shank)."),
         *([] if not _same(table, "l_Thigh", "l_Shank") else [
-            "- Thigh and shank give the *same* natural frequencies: for point masses, the trace "
+            ("- Thigh and shank give the *same* natural frequencies: for point masses, the trace "
             "and determinant of M^-1 K, (m1 + m2) g (l1 + l2) / (m1 l1 l2) and "
             "(m1 + m2) g^2 / (m1 l1 l2), are symmetric in l1 and l2. The different thigh and "
             "shank curves of the paper's Fig. 7 (frequency of minimum torque) therefore come "
-            "from the forced swing, not from a resonance shift."]),
-        f"- The simulated frequencies differ from the linearised ones by the pendulum's "
+            "from the forced swing, not from a resonance shift.")]),
+        (f"- The simulated frequencies differ from the linearised ones by the pendulum's "
         f"amplitude-dependent softening (it scales with the amplitude squared and does not "
-        f"change with the output step): at {release_deg:g} deg, {errs[0]:.1e} / {errs[1]:.1e}.",
-        "- Mass alone (Je = 0, no friction) leaves the frequencies unchanged (M and K scale "
+        f"change with the output step): at {release_deg:g} deg, {errs[0]:.1e} / {errs[1]:.1e}."),
+        ("- Mass alone (Je = 0, no friction) leaves the frequencies unchanged (M and K scale "
         "together); with Je it is Je/(m l^2) that counts, so the paper's heavy actuator "
-        "(2m, 2Je) has the standard design's natural frequencies.",
+        "(2m, 2Je) has the standard design's natural frequencies."),
     ]
-    return ReportSection("\n".join(md) + "\n", fig, {"trends": table})
+    tables: dict[str, Any] = {"trends": table}
+    figures: dict[str, Any] = {"trends": fig}
+    if transparency:
+        md += _transparency_markdown(base, tables, figures, release_deg, duration)
+    return ReportSection("\n".join(md) + "\n", fig, tables, figures)
+
+
+def _first_overdamped_ratio(leg: LegModel, tmap: pd.DataFrame) -> float | None:
+    """Smallest N of the map at which a mode is overdamped with Je from eq. 1."""
+    M, K, _ = linearise(leg)
+    M0 = M - np.diag(np.asarray(leg.model.armature, dtype=float))
+    for n, row in tmap.groupby("ratio").first().sort_index().iterrows():
+        lm = _modes_from_matrices(M0 + np.eye(leg.nv) * row["je_eq1"], K, np.eye(leg.nv) * row["b"])
+        if not lm.oscillatory.all():
+            return float(n)
+    return None
+
+
+def _transparency_markdown(base: LegDesign, tables: dict, figures: dict, release_deg: float,
+                           duration: float) -> list[str]:
+    leg = load_model(base)
+    modes = compare_designs(default_comparison_designs(base), release_deg=release_deg,
+                            duration=duration)
+    tmap = transparency_map(leg)
+    tables["modes"], tables["map"] = modes, tmap
+    figures["transparency_map"] = plot_transparency_map(tmap, design=base, simulated=modes)
+    ok = modes["freq_rel_err"].notna()
+    md = [
+        "",
+        "### Transparency map: natural frequency vs Je and N",
+        "",
+        ("Linearised damped natural frequency of each mode over reflected inertia Je (set "
+         "directly) and gear ratio N (which sets b(N) and tau_c(N) of eq. 2); the eq. 1 curve "
+         "Je = (J_m + J_HD + J_F) N^2 is where a real CSD-20 actuator sits. Free-swing check over "
+         "Je x {0, 0.5, 1, 2} and N = 50, 100, 160 (each mode released in its shape, "
+         f"{release_deg:g} deg, Coulomb off): {int(ok.sum())} oscillating modes measured, largest "
+         f"frequency difference {np.nanmax(np.abs(modes['freq_rel_err'])):.1e}, largest decrement "
+         f"difference {np.nanmax(np.abs(modes['decrement_rel_err'])):.1e} (relative); "
+         f"{int((~ok).sum())} modes are overdamped in both."),
+        "",
+    ]
+    rel_rows = []
+    for label, d in (("standard", base), ("N = 50 (Je from eq. 1)", base.with_ratio(50))):
+        lg = load_model(d)
+        sw = free_swing(lg, 20.0, duration=duration)
+        brk = breakaway_angle(lg, lg.coulomb)
+        moved = np.degrees(np.abs(sw.q - sw.q[0]).max())
+        reversals = sum(e.kind == "reverse" for e in sw.events)
+        rest = f"at rest after {sw.rest_time:.2f} s" if sw.rest_time is not None else "still moving"
+        rel_rows.append(f"- {label}: tau_c = {lg.coulomb[0]:.3g} N m; a hip release moves the leg "
+                        f"only above {brk:.1f} deg; released at 20 deg it travels {moved:.1f} deg, "
+                        f"reverses {reversals} time(s) and is {rest}.")
+        if label == "standard":
+            figures["release"] = plot_swing(sw, linear_modes(lg), title=f"Free swing of {base.name}, "
+                                            "all friction on")
+    md += ["With Coulomb friction on, the unpowered leg hardly swings at all:", ""] + rel_rows
+    brk = tmap.groupby("ratio")["breakaway_deg"].first()
+    n_od = _first_overdamped_ratio(leg, tmap)
+    od_txt = (f"on the eq. 1 curve at least one mode is overdamped from N = {n_od:g} up"
+              if n_od is not None else "no mode is overdamped on the eq. 1 curve")
+    md += ["", ("So with this friction law the unpowered exoskeleton is far from transparent: "
+                f"static friction alone holds the leg still for any hip release below "
+                f"{brk.min():.1f}-{brk.max():.1f} deg (N = {brk.index.min():g}-{brk.index.max():g}), "
+                f"{od_txt}, and only the reflected inertia Je moves the frequency of the "
+                "oscillation that remains.")]
+    return md

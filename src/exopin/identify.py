@@ -19,7 +19,7 @@ The fit (:func:`identify`):
 1. **Log** (:func:`read_log`): columns ``t, q_hip, q_knee, tau_hip, tau_knee``
    (as ``exopin swing`` writes them), optionally ``qd_*`` and ``qdd_*``.
    A log may join several recordings: it is split into segments wherever time
-   does not increase or jumps by more than ``gap_factor`` times the median step.
+   does not increase or jumps by more than ``gap_factor`` times the local median step.
 2. **Derivatives** where ``qd_*`` / ``qdd_*`` are absent, per segment
    (:func:`differentiate`): ``"central"`` (default) second-order central
    differences for non-uniform steps (``numpy.gradient``; the second derivative
@@ -36,7 +36,7 @@ The fit (:func:`identify`):
    A numerically rank-deficient regressor is refused the same way.
 4. **Weighted, bounded linear least squares** (``scipy.optimize.lsq_linear``,
    BVLS) with every parameter >= 0. Rows are weighted by the inverse residual
-   RMS of their joint (two passes: the two joints' torques have different noise).
+   RMS of their joint (refitted twice: the two joints' torques have different noise).
 5. **Standard errors** from :math:`\hat\sigma^2 (A^T W A)^{-1}`, the usual
    large-sample covariance; it does not hold for a parameter at its bound (flagged).
 
@@ -78,6 +78,8 @@ RANK_TOL = 1e-9
 """Relative singular value below which the (column-normalised) regressor is rank deficient."""
 MIN_SEGMENT = 5
 """Shortest segment whose derivatives are computed (shorter ones are dropped)."""
+ZERO_VELOCITY = 1e-9
+"""A computed velocity below this fraction of its segment's largest is rounding residue: set to 0."""
 SPLINE_TRIM = 0.05
 """Fraction of each segment dropped at both ends with the spline rule (its natural end
 conditions, f'' = 0, distort the derivatives there)."""
@@ -117,18 +119,31 @@ class Log:
         return int(self.segment.max()) + 1 if len(self.segment) else 0
 
 
-def segments(t: np.ndarray, gap_factor: float = 1.5) -> np.ndarray:
+def _log_name(source: str) -> str:
+    """``log 'file.csv'`` for messages (``log`` for a DataFrame)."""
+    return f"log {source!r}" if source else "log"
+
+
+def segments(t: np.ndarray, gap_factor: float = 1.5, window: int = 5) -> np.ndarray:
     """Recording index per sample: a new segment where time does not increase or jumps.
 
-    A jump is a step larger than ``gap_factor`` times the median positive step.
+    A jump is a step larger than ``gap_factor`` times the median of the positive
+    steps around it (``window`` on each side), so recordings at different
+    sampling rates are split only where time really jumps.
     """
     t = np.asarray(t, float)
     dt = np.diff(t)
-    pos = dt[dt > 0]
-    if pos.size == 0:
+    n = len(dt)
+    if n == 0:
         return np.zeros(len(t), dtype=int)
-    h = float(np.median(pos))
-    brk = (dt <= 0) | (dt > gap_factor * h)
+    pos = np.where(dt > 0, dt, np.nan)
+    padded = np.concatenate([np.full(window, np.nan), pos, np.full(window, np.nan)])
+    shifts = [padded[window + k: window + k + n] for k in range(-window, window + 1) if k != 0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN neighbourhoods
+        local = np.nanmedian(np.stack(shifts), axis=0)
+    jump = np.isfinite(local) & (dt > gap_factor * local)
+    brk = (dt <= 0) | jump
     return np.concatenate([[0], np.cumsum(brk)]).astype(int)
 
 
@@ -176,8 +191,10 @@ def differentiate(t, q, segment, rule: str = "central") -> tuple[np.ndarray, np.
             continue
         ts, qs = t[idx], q[idx]
         d1, d2 = _central(ts, qs) if rule == "central" else _spline(ts, qs)
+        # rounding residue of a velocity that is zero on a sample: make it 0, so sgn(0) = 0 (eq. 2)
+        d1[np.abs(d1) <= ZERO_VELOCITY * np.max(np.abs(d1), axis=0)] = 0.0
         qd[idx], qdd[idx] = d1, d2
-        trim = 1 if rule == "central" else max(3, int(math.ceil(SPLINE_TRIM * len(idx))))
+        trim = 1 if rule == "central" else max(3, math.ceil(SPLINE_TRIM * len(idx)))
         valid[idx[trim:len(idx) - trim]] = True
     return qd, qdd, valid
 
@@ -194,37 +211,37 @@ def read_log(source: str | os.PathLike[str] | pd.DataFrame, *, derivative: str =
     if not (isinstance(gap_factor, (int, float)) and math.isfinite(gap_factor) and gap_factor > 1):
         raise IdentificationError(f"gap_factor: must be a finite number > 1, got {gap_factor!r}")
     if isinstance(source, pd.DataFrame):
-        df, label = source, "log"
+        df, label = source, ""
     else:
         p = Path(source)
         label = str(source)
         if p.is_dir():
-            raise IdentificationError(f"log {label!r}: is a folder, expected a CSV file")
+            raise IdentificationError(f"{_log_name(label)}: is a folder, expected a CSV file")
         if not p.is_file():
-            raise IdentificationError(f"log {label!r}: file does not exist")
+            raise IdentificationError(f"{_log_name(label)}: file does not exist")
         try:
             df = pd.read_csv(p)
-        except Exception as e:  # pandas raises several types
+        except Exception as e:  # noqa: BLE001 (pandas raises several types)
             msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-            raise IdentificationError(f"log {label!r}: cannot be read as CSV: {msg}") from None
+            raise IdentificationError(f"{_log_name(label)}: cannot be read as CSV: {msg}") from None
     cols = [str(c).strip() for c in df.columns]
     df = df.set_axis(cols, axis=1)
     for c in REQUIRED_COLUMNS:
         if c not in cols:
-            raise IdentificationError(f"log {label!r}: column {c!r} is missing (needs "
+            raise IdentificationError(f"{_log_name(label)}: column {c!r} is missing (needs "
                                       f"{', '.join(REQUIRED_COLUMNS)}; optional qd_hip, qd_knee, qdd_hip, qdd_knee)")
     if len(df) < 2 * len(PARAMETERS):
-        raise IdentificationError(f"log {label!r}: has {len(df)} samples; the fit needs at least "
+        raise IdentificationError(f"{_log_name(label)}: has {len(df)} samples; the fit needs at least "
                                   f"{2 * len(PARAMETERS)}")
 
     def column(name: str) -> np.ndarray:
         try:
             x = pd.to_numeric(df[name], errors="raise").to_numpy(float)
         except (ValueError, TypeError):
-            raise IdentificationError(f"log {label!r}: column {name!r} has non-numeric values") from None
+            raise IdentificationError(f"{_log_name(label)}: column {name!r} has non-numeric values") from None
         bad = ~np.isfinite(x)
         if bad.any():
-            raise IdentificationError(f"log {label!r}: column {name!r} has a missing or non-finite value "
+            raise IdentificationError(f"{_log_name(label)}: column {name!r} has a missing or non-finite value "
                                       f"at row {int(np.flatnonzero(bad)[0]) + 1}")
         return x
 
@@ -253,10 +270,10 @@ def read_log(source: str | os.PathLike[str] | pd.DataFrame, *, derivative: str =
             derived["qdd"] = derivative
         use &= valid
     if not use.any():
-        raise IdentificationError(f"log {label!r}: no recording is long enough to differentiate "
+        raise IdentificationError(f"{_log_name(label)}: no recording is long enough to differentiate "
                                   f"(each needs at least {MIN_SEGMENT} samples)")
     return Log(t, q, np.nan_to_num(qd), np.nan_to_num(qdd), tau, seg, use, derived,
-               os.path.basename(label) if label != "log" else label)
+               os.path.basename(label) if label else "")
 
 
 # -- the regressor ------------------------------------------------------------------------
@@ -341,9 +358,10 @@ class Identification:
         lg = self.log
         how = ", ".join(f"{k} by {v} differences" if v == "central" else f"{k} by smoothing spline"
                         for k, v in lg.derived.items()) or "qd and qdd from the log"
-        lines = [f"exopin identify: {lg.source}: {self.n_segments} recording(s), {self.n_samples} samples "
-                 f"used ({how})",
-                 f"known: l1 = {self.design.thigh:g} m, l2 = {self.design.shank:g} m, g = {self.design.gravity:g} m/s^2",
+        lines = [(f"exopin identify: {lg.source or 'log'}: {self.n_segments} recording(s), {self.n_samples} "
+                  f"samples used ({how})"),
+                 (f"known: l1 = {self.design.thigh:g} m, l2 = {self.design.shank:g} m, "
+                  f"g = {self.design.gravity:g} m/s^2"),
                  ""]
         t = self.table()
         out = pd.DataFrame({
@@ -383,21 +401,26 @@ def _check_fixed(fixed: Mapping[str, float] | None) -> dict[str, float]:
     return out
 
 
-def _excitation(log: Log, rows: np.ndarray, free: Sequence[str]) -> None:
+def _excitation(log: Log, rows: np.ndarray, free: Sequence[str], deadband: float = 0.0) -> None:
     """Refuse a log whose motion cannot identify the free parameters, naming what is missing."""
     missing: dict[str, list[str]] = {}
     for j, jn in enumerate(JOINTS):
         r = rows[:, j]
         v, a = log.qd[r, j], log.qdd[r, j]
         reasons = []
-        moves = bool(np.any(np.abs(v) > MOTION_TOL))
-        if not moves:
-            reasons.append(("moves", (f"tau_c_{jn}", f"b_{jn}", f"Je_{jn}")))
+        if deadband > 0 and not r.any():
+            text = f"the {jn} has no sample with |qd| >= the deadband {deadband:g} rad/s"
+            for p in (f"Je_{jn}", f"tau_c_{jn}", f"b_{jn}"):
+                if p in free:
+                    missing.setdefault(text, []).append(p)
+            continue
+        if not np.any(np.abs(v) > MOTION_TOL):
+            reasons.append(("moves", (f"Je_{jn}", f"tau_c_{jn}", f"b_{jn}")))
         else:
             if min(np.sum(v > 0), np.sum(v < 0)) < MIN_DIRECTION_SAMPLES:
                 reasons.append(("both", (f"tau_c_{jn}",)))
-        if not np.any(np.abs(a) > MOTION_TOL):
-            reasons.append(("accelerates", (f"Je_{jn}",)))
+            if not np.any(np.abs(a) > MOTION_TOL):
+                reasons.append(("accelerates", (f"Je_{jn}",)))
         for key, params in reasons:
             text = f"the {jn} " + _REASONS[key].format(tol=MOTION_TOL, n=MIN_DIRECTION_SAMPLES)
             for p in params:
@@ -407,7 +430,7 @@ def _excitation(log: Log, rows: np.ndarray, free: Sequence[str]) -> None:
         names = sorted({p for ps in missing.values() for p in ps}, key=PARAMETERS.index)
         why = "; ".join(f"{k} ({', '.join(v)})" for k, v in missing.items())
         raise IdentificationError(
-            f"log {log.source!r}: cannot identify {', '.join(names)}: {why}. The joints must move in both "
+            f"{_log_name(log.source)}: cannot identify {', '.join(names)}: {why}. The joints must move in both "
             f"directions at several speeds and accelerations, or fix those parameters "
             f"(--fix NAME=VALUE)")
 
@@ -443,7 +466,7 @@ def identify(log: Log | str | os.PathLike[str] | pd.DataFrame, base: LegDesign =
         raise IdentificationError(str(e)) from None
     free = [p for p in PARAMETERS if p not in fix]
     rows = np.repeat(lg.use[:, None], 2, axis=1) & (np.abs(lg.qd) >= deadband)
-    _excitation(lg, rows, free)
+    _excitation(lg, rows, free, deadband)
 
     leg = load_model(base)
     A_all = regressor(leg, base, lg.q, lg.qd, lg.qdd)  # (n, 2, 8)
@@ -461,21 +484,24 @@ def identify(log: Log | str | os.PathLike[str] | pd.DataFrame, base: LegDesign =
     jo = np.concatenate(joint_of)
     m, p = A.shape
     if m <= p:
-        raise IdentificationError(f"log {lg.source!r}: {m} usable torque samples for {p} parameters")
+        raise IdentificationError(f"{_log_name(lg.source)}: {m} usable torque samples for {p} parameters")
     norms = np.linalg.norm(A, axis=0)
     zero = [free[k] for k in np.flatnonzero(norms <= 1e-12 * max(norms.max(), 1e-300))]
     if zero:
-        raise IdentificationError(f"log {lg.source!r}: cannot identify {', '.join(zero)}: the log does not "
+        raise IdentificationError(f"{_log_name(lg.source)}: cannot identify {', '.join(zero)}: the log does not "
                                   "excite them (their regressor column is zero); fix them (--fix NAME=VALUE)")
     As = A / norms
     sv, vt = np.linalg.svd(As, full_matrices=False)[1:]
     if sv[-1] < RANK_TOL * sv[0]:
-        null = vt[-1]
-        involved = [free[k] for k in np.flatnonzero(np.abs(null) > 0.1)]
+        groups = []
+        for null in vt[sv < RANK_TOL * sv[0]]:
+            names = [free[k] for k in np.flatnonzero(np.abs(null) > 0.1)]
+            if names and names not in groups:
+                groups.append(names)
         raise IdentificationError(
-            f"log {lg.source!r}: cannot separate {', '.join(involved)}: their effects are linearly dependent "
-            "in this log (e.g. one speed only, or a joint held still); record motion at several "
-            "frequencies, or fix some of them (--fix NAME=VALUE)")
+            f"{_log_name(lg.source)}: cannot separate {'; '.join(' and '.join(g) for g in groups)}: their effects "
+            "are linearly dependent in this log (e.g. one speed only, or a joint held still); record motion "
+            "at several frequencies, or fix some of them (--fix NAME=VALUE)")
 
     def solve(weights: np.ndarray) -> np.ndarray:
         Aw = As * weights[:, None]
@@ -510,7 +536,8 @@ def identify(log: Log | str | os.PathLike[str] | pd.DataFrame, base: LegDesign =
         if estimates[mass] <= 0:
             raise IdentificationError(
                 f"{mass}: the estimate is 0 kg (at its bound); the log does not support a positive mass "
-                f"(check the lengths, the torque sign convention, or fix it with --fix {mass}=VALUE)")
+                f"(noisy angles with computed accelerations bias the fit: try --derivative spline; else "
+                f"check the lengths and the torque sign convention, or fix it with --fix {mass}=VALUE)")
     design = identified_design(base, estimates, name=label)
     return Identification(estimates, dict(zip(PARAMETERS, (float(x) for x in se))), cov, fix, at_bound,
                           resid, tau_scale, int(rows.sum()), lg.n_segments, design, lg)

@@ -60,7 +60,7 @@ JOINT_CHOICES = ("sum", "hip", "knee")
 AGGREGATES = ("mean", "max")
 DEFAULT_BAND = (2.0, 5.0)
 DEFAULT_N_OMEGA = 31
-REPORTED = ("power_mean_abs", "power_rms", "torque_rms", "copper_loss", "electrical_power")
+REPORTED = ("power_mean_abs", "power_rms", "power_mean", "torque_rms", "copper_loss", "electrical_power")
 """Per-joint band values every ranking table carries (besides the objective)."""
 
 
@@ -236,8 +236,8 @@ class Selection:
         t = self.table
         ok, bad = self.feasible(), self.failed()
         lines = [
-            f"exopin select: {len(t)} actuators from {', '.join(self.catalog.sources)}; "
-            f"band {self.omegas[0]:g}-{self.omegas[-1]:g} rad/s ({len(self.omegas)} frequencies)",
+            (f"exopin select: {len(t)} actuators from {', '.join(self.catalog.sources)}; "
+             f"band {self.omegas[0]:g}-{self.omegas[-1]:g} rad/s ({len(self.omegas)} frequencies)"),
             f"objective: {self.label}",
             f"leg: {self.layout.describe()}",
             f"{len(ok)} feasible, {len(bad)} failed",

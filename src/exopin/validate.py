@@ -554,8 +554,8 @@ class Comparison:
     def to_markdown(self, tol: float = DEFAULT_TOLERANCE) -> str:
         """A readable report: the per-part table and the Coulomb explanation."""
         j = self.joints
-        lines = [f"### {self.name}: MuJoCo `mj_inverse` vs Pinocchio "
-                 f"({'PASS' if self.passed(tol) else 'FAIL'} at {tol:g} relative)", ""]
+        lines = [(f"### {self.name}: MuJoCo `mj_inverse` vs Pinocchio "
+                 f"({'PASS' if self.passed(tol) else 'FAIL'} at {tol:g} relative)"), ""]
         omegas = sorted(self.table["omega"].unique())
         lines.append("Paper's swing at omega = " + ", ".join(f"{w:g}" for w in omegas)
                      + " rad/s; largest difference over all samples and frequencies.")
@@ -679,7 +679,14 @@ def reference_urdf_path(name: str = REFERENCE_ROBOT) -> Path:
     if name not in ROBOTS:
         raise ValidationError(f"reference: unknown example-robot-data robot {name!r}")
     loader = ROBOTS[name]
-    path = Path(loader.df_path) if hasattr(loader, "df_path") else None
+    path = None
+    try:  # from the loader's class attributes, without building the robot
+        from example_robot_data import getModelPath
+
+        rel = os.path.join(loader.path, loader.urdf_subpath, loader.urdf_filename)
+        path = Path(getModelPath(rel)) / rel
+    except (ImportError, AttributeError, OSError, TypeError, ValueError, RuntimeError):
+        path = None
     if path is None or not path.is_file():
         path = Path(loader(verbose=False).df_path)
     return Path(os.path.realpath(path))

@@ -180,12 +180,48 @@ def build_parser() -> Parser:
     return parser
 
 
+_SHOWN: set[str] = set()
+
+
 def _one_line_warning(message, category, filename, lineno, file=None, line=None):
-    print(f"exopin: warning: {message}", file=sys.stderr)
+    text = str(message)
+    if text in _SHOWN:  # once per run: a design is re-validated (and re-warns) on every change
+        return
+    _SHOWN.add(text)
+    print(f"exopin: warning: {text}", file=sys.stderr)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread so that cleanup runs (a temp file is removed, not left)."""
+
+
+def _on_sigterm(signum, frame):
+    import signal
+
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a second SIGTERM kills at once
+    raise Terminated
+
+
+def _catch_sigterm():
+    """Turn SIGTERM into :class:`Terminated` while a command runs; returns the previous handler."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    if signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:  # someone else handles it
+        return None
+    return signal.signal(signal.SIGTERM, _on_sigterm)
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``exopin`` command."""
+    """Entry point of the ``exopin`` command.
+
+    Exit status 0 on success, 1 for bad input (:class:`~exopin.exceptions.ExopinError`),
+    2 for bad usage, 130 on Ctrl-C and 143 on SIGTERM; the last two leave through the
+    same cleanup as an error (no partial file, no temp file).
+    """
+    _SHOWN.clear()
     warnings.showwarning = _one_line_warning
     warnings.simplefilter("always", ExopinWarning)
     parser = build_parser()
@@ -193,17 +229,24 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as e:
         return int(e.code or 0)
+    previous = _catch_sigterm()
     try:
         return int(args._run(args) or 0)
     except ExopinError as e:
         msg = str(e).replace("\n", " ")
         print(f"exopin {args.command}: error: {msg}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        print(f"exopin {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:
+        term = isinstance(e, Terminated)
+        print(f"exopin {args.command}: {'terminated' if term else 'interrupted'}", file=sys.stderr)
+        return 143 if term else 130
     except BrokenPipeError:
         return 1
+    finally:
+        if previous is not None:
+            import signal
+
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -94,7 +94,6 @@ def run(args) -> int:
         transparency_map,
     )
     from ..io import atomic_write, check_output_path, table_bytes, write_table
-
     from . import Common
 
     png = None

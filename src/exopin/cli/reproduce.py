@@ -17,6 +17,8 @@ def add_parser(sub, common):
                    help="statistic of the power panels (rms)")
     p.add_argument("--engine", choices=("regressor", "reference"), default="regressor", help="dynamics engine")
     p.add_argument("--no-sensitivity", action="store_true", help="skip the mass and phase sensitivity tables")
+    p.add_argument("--freeswing", action="store_true",
+                   help="add the free-swing section: simulated natural frequencies (~15 s)")
     common.add_quiet(p)
     return p
 
@@ -34,7 +36,7 @@ def run(args) -> int:
                       samples=check_samples(args.samples), omegas=omega_grid(0.1, 10.0, args.n_omega),
                       derivative=args.derivative, torque_metric=f"torque_{args.torque_stat}",
                       power_metric=f"power_{args.power_stat}", engine=args.engine)
-    paths = reproduce(args.output, config=cfg, sensitivity=not args.no_sensitivity,
+    paths = reproduce(args.output, config=cfg, sensitivity=not args.no_sensitivity, freeswing=args.freeswing,
                       progress=False if args.quiet else None)
     print(f"wrote {len(paths)} files to {args.output} (open {paths['report.html']})")
     return 0

@@ -39,8 +39,14 @@ def run(args) -> int:
     import pandas as pd
 
     from ..io import atomic_write, check_output_path, write_table
-    from ..validate import DEFAULT_OMEGAS, ValidationError, compare_swing, import_mujoco, reference_leg, report
-
+    from ..validate import (
+        DEFAULT_OMEGAS,
+        ValidationError,
+        compare_swing,
+        import_mujoco,
+        reference_leg,
+        report,
+    )
     from . import Common
 
     for path in (args.output, args.report):

@@ -15,7 +15,7 @@ import pandas as pd
 
 @dataclass(frozen=True)
 class Block:
-    """One block: ``kind`` is heading, text, table, figure or list."""
+    """One block: ``kind`` is heading, text, table, figure, list or markdown (verbatim)."""
 
     kind: str
     content: object
@@ -50,6 +50,8 @@ def to_markdown(title: str, blocks: list[Block]) -> str:
             out.append("")
         elif b.kind == "figure":
             out += [f"![{b.caption}]({b.content})", "", f"*{b.caption}*", ""]
+        elif b.kind == "markdown":
+            out += [str(b.content).strip(), ""]
     return "\n".join(out).rstrip() + "\n"
 
 
@@ -84,6 +86,8 @@ def to_html(title: str, blocks: list[Block]) -> str:
                         cells.append(f"<td>{e(_cell(v))}</td>")
                 rows.append("<tr>" + "".join(cells) + "</tr>")
             out.append(f"<table><tr>{head}</tr>{''.join(rows)}</table>")
+        elif b.kind == "markdown":
+            out.append(f"<pre>{e(str(b.content).strip())}</pre>")
         elif b.kind == "figure":
             out.append(f'<figure><img src="{e(str(b.content))}" alt="{e(b.caption)}">'
                        f"<figcaption>{e(b.caption)}</figcaption></figure>")

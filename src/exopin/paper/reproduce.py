@@ -87,7 +87,8 @@ def _manifest(folder: Path) -> dict:
 
 
 def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER, config: StudyConfig | None = None,
-              sensitivity: bool = True, progress: bool | None = None) -> dict[str, Path]:
+              sensitivity: bool = True, freeswing: bool = False,
+              progress: bool | None = None) -> dict[str, Path]:
     """Regenerate the paper's Figs. 4-10, their CSVs, the claims table and the report.
 
     Args:
@@ -95,6 +96,8 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         base: the standard design (ignored when ``config`` is given).
         config: the study's assumptions (default: :class:`StudyConfig` of ``base``).
         sensitivity: compute the mass and phase sensitivity tables.
+        freeswing: add the free-swing section (simulated natural frequencies against
+            the Figs. 5 and 7 trends; ~15 s).
         progress: progress bar (None: only on a terminal).
 
     Returns:
@@ -132,6 +135,7 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
 
     urdf_dir = folder / "urdf"
     urdf_dir.mkdir(exist_ok=True)
+    remove_stale_temps(urdf_dir)
     for spec in specs:
         for case in spec.cases if spec.kind == "curves" else ():
             _write_if_changed(urdf_dir / f"{case.design.name}.urdf", render_urdf(case.design).encode())
@@ -151,6 +155,19 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         paths[name] = folder / name
 
     title, blocks = report_blocks(cfg, figures, tables)
+    if freeswing:
+        from ..freeswing import freeswing_report_section
+
+        section = freeswing_report_section(base=cfg.base, transparency=False)
+        _write_if_changed(folder / "freeswing.png", figure_bytes(section.figure, "png"))
+        plt.close(section.figure)
+        for name, df in section.tables.items():
+            _write_if_changed(folder / f"freeswing_{name}.csv", table_bytes(df))
+        blocks += [rp.Block("heading", "Free swing (beyond the paper)"),
+                   rp.Block("markdown", section.markdown),
+                   rp.Block("figure", "freeswing.png", caption="Simulated vs linearised natural frequencies "
+                                                              "of the unpowered leg (Figs. 5 and 7 trends).")]
+        paths["freeswing.png"] = folder / "freeswing.png"
     _write_if_changed(folder / "report.md", rp.to_markdown(title, blocks).encode())
     _write_if_changed(folder / "report.html", rp.to_html(title, blocks).encode())
     paths["report.md"], paths["report.html"] = folder / "report.md", folder / "report.html"

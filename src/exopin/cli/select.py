@@ -1,0 +1,81 @@
+"""``exopin select``: rank catalog actuators over a frequency band."""
+
+from __future__ import annotations
+
+
+def add_parser(sub, common):
+    from ..selection import AGGREGATES, DEFAULT_N_OMEGA, JOINT_CHOICES, OBJECTIVES
+
+    p = sub.add_parser(
+        "select", help="rank catalog motor x gear x ratio combinations over a frequency band",
+        description="Sweep every motor x gear x ratio of an actuator catalog over a band of leg "
+                    "frequencies, check peak torque, RMS torque and speed against each actuator, rank "
+                    "the feasible ones by an objective, and write the ranking (CSV) and a Pareto plot "
+                    "(objective vs actuator mass).")
+    p.add_argument("--catalog", action="append", metavar="TOML",
+                   help="catalog file (repeatable; 'builtin' is the shipped catalog, the default)")
+    p.add_argument("--list", action="store_true", help="print the catalog's motors and gears and exit")
+    p.add_argument("--band", default="2:5", help="frequency band LO:HI [rad/s] (2:5)")
+    p.add_argument("--n-omega", type=common.number(integer=True), default=DEFAULT_N_OMEGA,
+                   help=f"frequencies in the band ({DEFAULT_N_OMEGA})")
+    p.add_argument("--objective", choices=tuple(OBJECTIVES), default="power_mean_abs",
+                   help="what to minimise (power_mean_abs)")
+    p.add_argument("--joint", choices=JOINT_CHOICES, default="sum",
+                   help="hip + knee (sum, default) or one joint")
+    p.add_argument("--aggregate", choices=AGGREGATES, default="mean",
+                   help="mean (default) or max of the objective over the band")
+    g = p.add_argument_group("leg (lengths of the standard design; point masses from the actuator)")
+    g.add_argument("--thigh", type=common.number("m"), help="thigh length l1 [m] (0.42)")
+    g.add_argument("--shank", type=common.number("m"), help="shank length l2 [m] (0.42)")
+    g.add_argument("--knee-factor", type=common.number(), default=1.0,
+                   help="m1 = knee-factor x actuator mass + knee-payload (1)")
+    g.add_argument("--knee-payload", type=common.number("kg"), default=0.0, help="structure at the knee [kg] (0)")
+    g.add_argument("--ankle-factor", type=common.number(), default=1.5,
+                   help="m2 = ankle-factor x actuator mass + ankle-payload (1.5, the preset's m_ankle/m_knee)")
+    g.add_argument("--ankle-payload", type=common.number("kg"), default=0.0, help="structure at the ankle [kg] (0)")
+    common.add_trajectory_options(p)
+    p.add_argument("--top", type=common.number(integer=True), default=10, help="designs to print (10)")
+    p.add_argument("-o", "--output", default="selection.csv", help="ranking CSV to write (selection.csv)")
+    p.add_argument("--plot", help="Pareto plot PNG to write (default: the CSV's name with .png)")
+    p.add_argument("--no-plot", action="store_true", help="write no plot")
+    common.add_quiet(p)
+    return p
+
+
+def run(args) -> int:
+    from pathlib import Path
+
+    from ..catalog import load_catalog
+    from ..design import EXOROBOWALKER
+    from ..exceptions import DesignError
+    from ..io import check_output_path
+    from ..selection import Layout, parse_band, select
+    from . import Common
+
+    cat = load_catalog(args.catalog)
+    if args.list:
+        motors, gears = cat.frame()
+        print(f"catalog: {', '.join(cat.sources)}")
+        print("motors (SI units):")
+        print(motors.drop(columns=["description"]).to_string(index=False))
+        print("gears (SI units; mass includes the adapter):")
+        print(gears.drop(columns=["description"]).to_string(index=False))
+        print(f"{len(cat.combinations())} motor x gear x ratio combinations")
+        return 0
+    band = parse_band(args.band)
+    if args.top < 1:
+        raise DesignError(f"top: must be a whole number >= 1, got {args.top}")
+    csv = check_output_path(args.output)
+    plot = None if args.no_plot else check_output_path(args.plot or csv.with_suffix(".png"), param="plot")
+    if plot is not None and Path(plot).resolve() == Path(csv).resolve():
+        raise DesignError("plot: must differ from the CSV output")
+    base = EXOROBOWALKER.with_lengths(thigh=args.thigh, shank=args.shank)
+    layout = Layout(base, knee_factor=args.knee_factor, knee_payload=args.knee_payload,
+                    ankle_factor=args.ankle_factor, ankle_payload=args.ankle_payload)
+    sel = select(cat, band, objective=args.objective, joint=args.joint, aggregate=args.aggregate,
+                 n_omega=args.n_omega, layout=layout, trajectory=Common.trajectory_from_args(args),
+                 samples=args.samples, derivative=args.derivative, progress=False if args.quiet else None)
+    print(sel.report(top=args.top), end="")
+    sel.write(csv, plot)
+    print(f"wrote {csv}" + (f" and {plot}" if plot is not None else ""))
+    return 0
