@@ -138,7 +138,8 @@ def test_variants_interrupted_then_rerun(tmp_path, expected_variants, sig):
     assert len(expected_variants) == N_VARIANTS
 
     def ready():
-        return out.is_dir() and sum(1 for p in out.iterdir() if p.suffix == ".urdf") >= 20
+        return out.is_dir() and sum(1 for p in out.iterdir()
+                                    if p.suffix == ".urdf" and not p.name.startswith(TMP_PREFIX)) >= 20
 
     code, err = start_and_kill(argv, tmp_path, ready, sig)
     check_signal_outcome(sig, code, err, out)

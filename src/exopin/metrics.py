@@ -7,8 +7,9 @@ arrays):
   :math:`\tau_{dB} = 20\log_{10}\frac{\max\tau - \min\tau}{\max\hat\tau - \min\hat\tau}`;
 * ``torque_rms``, ``torque_peak = max|tau|``, ``torque_p2p = max tau - min tau``;
 * with :math:`P = \tau\dot\theta`: ``power_rms``, ``power_peak = max|P|``,
-  ``power_mean_abs = mean|P|``, ``power_mean = mean P`` (the net power, equal
-  to the mean power lost to friction).
+  ``power_mean_abs = mean|P|``, ``power_mean = mean P`` (the net power; summed
+  over the joints it equals the mean power lost to friction, while each joint's
+  own value also carries the energy the two joints exchange through the coupling).
 
 The paper does not say which statistic its torque and power panels show;
 the RMS reproduces its numbers (physics.md), so it is :data:`DEFAULT_STATISTIC`.
