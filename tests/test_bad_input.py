@@ -199,6 +199,7 @@ URDF_CONTENT: dict[str, Callable[[], str]] = {
     "urdf: billion laughs": lambda: BILLION_LAUGHS,
     "urdf: external entity": lambda: EXTERNAL_ENTITY,
     "urdf: external DTD": lambda: _external_dtd(standard_urdf()),
+    "urdf: unsafe link name": lambda: standard_urdf().replace('"shank"', '"&lt;/script&gt;&lt;script&gt;x"'),
 }
 
 
@@ -243,6 +244,7 @@ CASES: tuple[Case, ...] = (
     Case("urdf: billion laughs", "urdf", keywords=("unsafe", "entit")),
     Case("urdf: external entity", "urdf", keywords=("unsafe", "entit", "external")),
     Case("urdf: external DTD", "urdf", keywords=("unsafe", "external", "dtd")),
+    Case("urdf: unsafe link name", "urdf", keywords=("not allowed",)),
     Case("output: wrong kind", "output", keywords=("folder", "a file")),
     Case("output: unwritable", "output", keywords=("not writable",)),
     Case("output: missing folder", "output", keywords=("does not exist",)),

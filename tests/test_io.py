@@ -29,9 +29,11 @@ SRC = Path(exopin.io.__file__).resolve().parent
 WRITERS = {"savefig", "to_csv", "to_parquet", "to_json", "to_html", "to_excel", "to_pickle", "to_feather",
            "write_text", "write_bytes", "save", "savez", "savez_compressed", "savetxt", "dump_html",
            "copy", "copyfile", "copy2", "copytree", "move", "replace", "rename", "mkstemp",
-           "NamedTemporaryFile", "TemporaryFile", "mkdtemp"}
-"""Calls that write a file when given a path (``save``: PIL images, numpy)."""
+           "NamedTemporaryFile", "mkdtemp"}
+"""Calls that write a file when given a path (``save``: PIL images, numpy). An anonymous
+``tempfile.TemporaryFile()`` (no name on disk, gone when closed) is not an output."""
 BUFFERS = {"BytesIO", "StringIO"}
+SHUTIL = {"copy", "copyfile", "copy2", "copytree", "move"}
 
 
 def _name(func: ast.expr) -> str:
@@ -70,6 +72,8 @@ def file_writes(path: Path) -> list[str]:
     except SyntaxError as e:
         return [f"{path.relative_to(SRC.parent)}:{e.lineno}: cannot be parsed ({e.msg})"]
     buffers = _buffer_names(tree)
+    modules = {a.asname or a.name.split(".")[0] for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))
+               for a in n.names}
     found = []
     for node in ast.walk(tree):
         if not isinstance(node, ast.Call):
@@ -88,15 +92,23 @@ def file_writes(path: Path) -> list[str]:
         elif name == "fdopen":
             bad = True
         elif name in WRITERS:
-            if name in ("replace", "rename") and not (isinstance(node.func, ast.Attribute)
-                                                      and isinstance(node.func.value, ast.Name)
-                                                      and node.func.value.id in ("os", "shutil")):
-                continue  # str.replace, Path.rename is caught below by name only for os/shutil
+            owner = node.func.value if isinstance(node.func, ast.Attribute) else None
+            owner_name = owner.id if isinstance(owner, ast.Name) else ""
+            if name in SHUTIL and owner_name != "shutil":
+                continue  # array.copy(), list.copy() ...
+            if name == "replace" and owner_name not in ("os", "shutil") and (owner is None or len(node.args) != 1):
+                continue  # dataclasses.replace(obj, ...), str.replace(a, b); Path.replace(target) has one
+            if name in ("save", "rename") and not (node.args or node.keywords):
+                continue
             first = node.args[0] if node.args else next((k.value for k in node.keywords
                                                          if k.arg in ("path", "path_or_buf", "fname", "file")), None)
-            if name in ("to_csv", "to_json", "to_html") and first is None:
-                continue  # returns a string
-            bad = not (isinstance(first, ast.Name) and first.id in buffers)
+            if name in ("to_csv", "to_json", "to_html") and (first is None or owner_name in modules):
+                continue  # returns a string (or is a module's function, e.g. report.to_html(title, blocks))
+            if name in ("replace", "rename", "mkstemp", "NamedTemporaryFile", "mkdtemp") \
+                    or name in SHUTIL:
+                bad = True
+            else:
+                bad = not (isinstance(first, ast.Name) and first.id in buffers)
         if bad:
             found.append(f"{path.relative_to(SRC.parent)}:{node.lineno}: {ast.unparse(node)[:80]}")
     return found
@@ -122,6 +134,10 @@ def test_every_file_write_goes_through_exopin_io():
     "os.replace(a, b)",
     "img.save(p)",
     "Path(p).open('a')",
+    "shutil.copy(a, b)",
+    "Path(a).rename(b)",
+    "Path(a).replace(b)",
+    "tempfile.mkstemp(dir=d)",
 ])
 def test_the_scan_finds_direct_writes(tmp_path, code):
     f = tmp_path / "mod.py"
@@ -141,6 +157,11 @@ def test_the_scan_finds_direct_writes(tmp_path, code):
     "buf = io.BytesIO()\nfig.savefig(buf, format='png')",
     "s.replace('a', 'b')",
     "webbrowser.open(url, new=2)",
+    "a.copy()",
+    "model.copy()",
+    "replace(design, name='x')",
+    "from . import report as rp\nrp.to_html(title, blocks)",
+    "buf = io.BytesIO()\nimg.save(buf, format='PNG')",
 ])
 def test_the_scan_allows_reads_and_buffers(tmp_path, code):
     f = tmp_path / "mod.py"
@@ -368,3 +389,23 @@ def test_variant_names_are_safe():
 
     for _, d in build_variants({"ratio": [30.5, 1e2], "mass_scale": [0.5], "friction": [False]}):
         assert NAME_PATTERN.match(d.name)
+
+
+@pytest.mark.parametrize("bad", ['"&lt;script&gt;"', '"a b"', '"-x"', '"x\u00e9"', '"' + "l" * 200 + '"'],
+                         ids=["markup", "space", "dash-first", "non-ascii", "too-long"])
+def test_unsafe_urdf_names_are_refused(bad):
+    """Link and joint names of any URDF reach tables, file names and HTML pages: a safe pattern."""
+    from exopin.design import EXOROBOWALKER
+    from exopin.model import load_model
+    from exopin.urdf import render_urdf
+
+    text = render_urdf(EXOROBOWALKER)
+    for target in ('"shank"', '"knee"'):
+        with pytest.raises(URDFError, match="not allowed"):
+            load_model(text.replace(target, bad))
+
+
+def test_foreign_urdf_names_pass(foreign_urdf):
+    from exopin.model import load_model
+
+    assert load_model(foreign_urdf).nv == 2

@@ -121,6 +121,11 @@ class Actuator:
                                           high=MAX_INERTIA, allow_zero=True))
         if not isinstance(self.friction, bool):
             raise DesignError(f"{p}_friction: must be true or false, got {self.friction!r}")
+        if self.friction:  # any law, not only eq. 2: friction must dissipate at this ratio
+            tc, b = self.law.coulomb(self.ratio), self.law.viscous(self.ratio)
+            if not (math.isfinite(tc) and tc >= 0 and math.isfinite(b) and b >= 0):
+                raise DesignError(f"{p}_ratio: friction law {self.law.name!r} gives tau_c = {tc:g} N m and "
+                                  f"b = {b:g} N m s/rad at N = {self.ratio:g}; both must be finite and >= 0")
 
     @property
     def rotor_inertia(self) -> float:

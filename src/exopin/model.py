@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -26,6 +27,15 @@ from .io import parse_xml
 from .urdf import design_from_root, read_transmissions, read_urdf_text, render_urdf
 
 JOINT_ROLES = ("hip", "knee")
+URDF_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.:/+-]{0,127}$")
+"""Names of robots, links and joints a URDF may use: they reach tables, file names and pages."""
+
+
+def _check_urdf_name(name: str, what: str) -> None:
+    if not URDF_NAME.match(name):
+        shown = name if len(name) <= 40 else name[:40] + "..."
+        raise URDFError(f"URDF: {what} name {shown!r} is not allowed (1-128 characters from letters, digits "
+                        "and _ . : / + -, starting with a letter, digit or _)")
 
 
 def check_structure(root) -> None:
@@ -36,6 +46,8 @@ def check_structure(root) -> None:
     """
     if root.tag != "robot":
         raise URDFError(f"URDF: root element must be <robot>, got <{root.tag}>")
+    if root.get("name") is not None:
+        _check_urdf_name(root.get("name"), "robot")
     links = [el.get("name") for el in root.findall("link")]
     if not links:
         raise URDFError("URDF: has no <link>")
@@ -43,6 +55,7 @@ def check_structure(root) -> None:
     for name in links:
         if not name:
             raise URDFError("URDF: a <link> has no name")
+        _check_urdf_name(name, "link")
         if name in seen:
             raise URDFError(f"URDF: link {name!r} is defined twice")
         seen.add(name)
@@ -52,6 +65,7 @@ def check_structure(root) -> None:
         jn = j.get("name")
         if not jn:
             raise URDFError("URDF: a <joint> has no name")
+        _check_urdf_name(jn, "joint")
         if jn in jnames:
             raise URDFError(f"URDF: joint {jn!r} is defined twice")
         jnames.add(jn)
