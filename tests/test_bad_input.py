@@ -1,22 +1,27 @@
 """The bad-input matrix (issue 7): every CLI command x every class of bad input.
 
-Each cell runs the venv's ``exopin`` as a subprocess (timeout 5 s) in a fresh
-temporary folder and checks that
+Each cell runs the venv's ``exopin`` as a subprocess in a fresh temporary
+folder (its working directory; every input and output path lies inside it),
+several cells at a time, and checks that
 
 * the exit status is 2 (usage) or 1 (input);
 * stderr is exactly one line, naming the problem (a keyword of the case);
 * there is no Python traceback;
 * no file is left behind (the folder's recursive listing, sizes included, is
   the same before and after);
-* it finishes within 5 s.
+* it finishes within 5 s (the child's CPU time, which does not depend on what else the
+  machine runs; on an idle machine the wall clock is held to 5 s too, see :func:`wall_limit`).
 
 The matrix is data: :data:`COMMANDS` says, per command, the valid base
 arguments and how to inject each input class (which option takes a number,
 how a URDF is given, where the output goes); :data:`CASES` lists the input
-classes. A new command is one :class:`Command` entry; a case that does not
-apply to a command is shown as ``-``. The table (cases x commands) is printed
-at the end of :func:`test_bad_input_matrix` (visible with ``pytest -s``, and
-in the terminal summary of a failing run).
+classes. A new command is one :class:`Command` entry (a registered command
+without one fails ``test_every_command_has_an_entry``); a case that does not
+apply to a command is shown as ``-``. A control row runs each command's base
+arguments, which must succeed: so every failure below it is the bad input's
+doing. The table (cases x commands, pass/FAIL/-) and the counts are printed at
+the end of :func:`test_bad_input_matrix` (through ``capsys.disabled()``, so they
+show without ``-s``).
 """
 
 from __future__ import annotations
@@ -100,9 +105,9 @@ COMMANDS: dict[str, Command] = {
 
 def _swing_log() -> bytes:
     """A bench log as ``exopin swing`` writes it (the standard design at 4 rad/s)."""
+    from exopin.design import EXOROBOWALKER
     from exopin.io import table_bytes
     from exopin.model import load_model
-    from exopin.design import EXOROBOWALKER
     from exopin.sweep import swing_frame
     from exopin.trajectory import PaperSwing
 
@@ -140,8 +145,8 @@ STANDARD_URDF: str | None = None
 def standard_urdf() -> str:
     global STANDARD_URDF
     if STANDARD_URDF is None:
-        from exopin.urdf import render_urdf
         from exopin.design import EXOROBOWALKER
+        from exopin.urdf import render_urdf
 
         STANDARD_URDF = render_urdf(EXOROBOWALKER)
     return STANDARD_URDF
@@ -268,7 +273,7 @@ class Run:
 
 @dataclass
 class Cell:
-    """A (case, command) cell: one or more runs (one per number option), or not applicable."""
+    """A (case, command) cell: one run, or none if the case does not apply to the command."""
 
     case: str
     command: str
@@ -356,13 +361,13 @@ def _make_unwritable(folder: Path) -> bool:
     if os.access(folder, os.W_OK):
         if shutil.which("chattr") is None:
             return False
-        subprocess.run(["chattr", "+i", str(folder)], capture_output=True)
+        subprocess.run(["chattr", "+i", str(folder)], check=False, capture_output=True)
     return not os.access(folder, os.W_OK)
 
 
 def _release(folder: Path) -> None:
     if shutil.which("chattr") is not None:
-        subprocess.run(["chattr", "-i", str(folder)], capture_output=True)
+        subprocess.run(["chattr", "-i", str(folder)], check=False, capture_output=True)
     folder.chmod(0o755)
 
 
@@ -583,3 +588,16 @@ def test_bad_input_matrix(matrix, capsys):
         if failures:
             print("failures:\n" + "\n".join(failures))
     assert not failures, summary + "\n" + "\n".join(failures)
+
+
+@pytest.mark.parametrize("argv,keyword", [([], "command"), (["no-such-command"], "invalid choice"),
+                                          (["--bogus-option"], "command"),  # argparse names the missing command first
+                                          (["urdf", "--help=x"], "help")])
+def test_top_level_usage_errors(tmp_path, argv, keyword):
+    """Without a valid command: exit 2, one line, no file."""
+    code, err, _, cpu = run_exopin_timed(argv, tmp_path, _child_env())
+    assert code == 2, err
+    lines = err.splitlines()
+    assert len(lines) == 1 and keyword in lines[0].lower() and "Traceback" not in err, err
+    assert cpu <= TIMEOUT
+    assert listing(tmp_path) == {}

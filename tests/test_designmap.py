@@ -62,7 +62,7 @@ def test_optimum_is_the_argmin_per_omega_and_joint(small_map):
     # friction grows with N: the lowest ratio of the grid wins at low frequency
     assert (opt[opt["omega"] == W[0]]["ratio"] == XS[0]).all()
     # the same optima from a table without the flag (e.g. another tool's CSV)
-    again = optimum_table(df.drop(columns="optimum").assign(**{}), x="ratio", y="mass_scale",
+    again = optimum_table(df.drop(columns="optimum"), x="ratio", y="mass_scale",
                           metric="power_mean_abs")
     pd.testing.assert_frame_equal(again, opt)
 

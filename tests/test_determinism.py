@@ -40,7 +40,7 @@ def test_two_reproduce_runs_are_byte_identical(tmp_path):
     (tmp_path / "b").mkdir()
     procs = [_run(tmp_path / "a", "first_run", "1"), _run(tmp_path / "b", "second", "12345")]
     for p in procs:
-        out, err = p.communicate(timeout=900)
+        _, err = p.communicate(timeout=900)
         assert p.returncode == 0, err.decode()
     a, b = digests(tmp_path / "a" / "first_run"), digests(tmp_path / "b" / "second")
     assert sorted(a) == sorted(b)

@@ -77,7 +77,7 @@ def start_and_kill(argv: list[str], cwd: Path, ready, sig: int) -> tuple[int, st
 
 
 def rerun(argv: list[str], cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([_exe(), *argv], cwd=cwd, env=_env(), capture_output=True, timeout=WAIT)
+    return subprocess.run([_exe(), *argv], cwd=cwd, env=_env(), capture_output=True, timeout=WAIT, check=False)
 
 
 def check_signal_outcome(sig: int, code: int, err: str, out: Path) -> None:
@@ -101,8 +101,8 @@ def mtimes(paths) -> dict[Path, int]:
 @pytest.fixture(scope="module")
 def expected_variants() -> dict[str, bytes]:
     """File name -> the bytes ``exopin variants`` writes for the grid."""
-    from exopin.variants import build_variants, parse_grid
     from exopin.urdf import render_urdf
+    from exopin.variants import build_variants, parse_grid
 
     # the CLI's grid order (its option table): thigh before ratio
     grid = parse_grid({"thigh": {"start": 0.3, "stop": 0.5, "num": 10}, "ratio": {"start": 30, "stop": 200, "num": 30}})

@@ -19,8 +19,16 @@ import pytest
 
 import exopin.io
 from exopin.exceptions import OutputError, URDFError
-from exopin.io import (TMP_PREFIX, atomic_open, atomic_write, check_output_dir, check_output_path,
-                       parse_xml, remove_stale_temps, write_table)
+from exopin.io import (
+    TMP_PREFIX,
+    atomic_open,
+    atomic_write,
+    check_output_dir,
+    check_output_path,
+    parse_xml,
+    remove_stale_temps,
+    write_table,
+)
 
 SRC = Path(exopin.io.__file__).resolve().parent
 
@@ -200,10 +208,9 @@ def test_interrupted_write_keeps_old_file_and_no_temp(tmp_path):
     p = tmp_path / "a.csv"
     atomic_write(p, "old\n")
     for exc in (RuntimeError("boom"), KeyboardInterrupt(), SystemExit(1)):
-        with pytest.raises(type(exc)):
-            with atomic_open(p, "wb") as f:
-                f.write(b"new, half")
-                raise exc
+        with pytest.raises(type(exc)), atomic_open(p, "wb") as f:
+            f.write(b"new, half")
+            raise exc
         assert p.read_text() == "old\n"
         assert _temps(tmp_path) == []
 
@@ -238,7 +245,7 @@ def test_unwritable_folder_is_refused(tmp_path):
     chattr = shutil.which("chattr")
     try:
         if os.access(ro, os.W_OK) and chattr:  # root: only an immutable folder is unwritable
-            subprocess.run([chattr, "+i", str(ro)], capture_output=True)
+            subprocess.run([chattr, "+i", str(ro)], check=False, capture_output=True)
         if os.access(ro, os.W_OK):
             pytest.skip("this user can write into any folder (root without chattr)")
         with pytest.raises(OutputError, match="not writable"):
@@ -249,7 +256,7 @@ def test_unwritable_folder_is_refused(tmp_path):
             check_output_dir(ro / "sub")
     finally:
         if chattr:
-            subprocess.run([chattr, "-i", str(ro)], capture_output=True)
+            subprocess.run([chattr, "-i", str(ro)], check=False, capture_output=True)
         ro.chmod(0o755)
 
 

@@ -414,9 +414,8 @@ def test_magnitude_db_invariant_under_a_consistent_change_of_time_unit(raw, c, o
 def test_sweep_independent_of_order_and_company(raws, perm_seed, omegas):
     """Shuffling the designs, or sweeping one alone, gives the same numbers for it; the
     reference engine (per-sample RNEA) agrees with the batched one."""
-    from exopin.sweep import evaluate
-
     from exopin.metrics import METRICS
+    from exopin.sweep import evaluate
 
     designs = [make_design(r, f"d{i}") for i, r in enumerate(raws)]
     w = np.array(omegas)

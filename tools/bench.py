@@ -57,7 +57,7 @@ from pathlib import Path
 
 import numpy as np
 
-METHODS = ("plain_loop", "rnea_in_parallel", "regressor", "regressor_1_thread", "numpy_closed_form")
+METHODS = ("plain_loop", "rnea_in_parallel", "regressor", "regressor_threads", "numpy_closed_form")
 TARGETS = {"map_regressor_vs_plain_loop_min": 50.0, "map_regressor_over_closed_form_time_max": 2.0,
            "reproduce_compute_seconds_max": 1.0, "map_peak_memory_mib_max": 1024.0}
 BLOCK = 1 << 17
@@ -196,11 +196,11 @@ def run_regressor(designs, w, n, budget):
     return time.perf_counter() - t0, len(designs), res.values
 
 
-def run_regressor_1_thread(designs, w, n, budget):
-    """(c) with the engine's block threads off (engine.METRIC_THREADS = 1)."""
+def run_regressor_threads(designs, w, n, budget):
+    """(c) with the engine's blocks spread over the CPUs (engine.METRIC_THREADS = None; default 1)."""
     import exopin.engine
 
-    exopin.engine.METRIC_THREADS = 1
+    exopin.engine.METRIC_THREADS = None
     return run_regressor(designs, w, n, budget)
 
 
@@ -279,7 +279,7 @@ def run_closed_form(designs, w, n, budget):
         qd1, qd2 = wv * S1[0], wv * S1[1]  # (w, n)
         qdd1, qdd2 = wv ** 2 * S2[0], wv ** 2 * S2[1]
         t = np.empty((p.shape[0], len(ww), 2, n))
-        e = lambda a: a[:, None, :]  # noqa: E731  (d, n) -> (d, 1, n)
+        e = lambda a: a[:, None, :]  # noqa: E731 - (d, n) -> (d, 1, n)
         t[:, :, 0] = e(m11) * qdd1 + e(m12) * qdd2 + e(h) * (qd2 * (qd2 - 2.0 * qd1)) + e(g1)
         t[:, :, 1] = e(m12) * qdd1 + m22[:, :, None] * qdd2 + e(h) * (qd1 * qd1) + e(g2)
         if friction:
@@ -308,13 +308,13 @@ def run_closed_form(designs, w, n, budget):
 
 
 RUNNERS = {"plain_loop": run_plain_loop, "rnea_in_parallel": run_parallel, "regressor": run_regressor,
-           "regressor_1_thread": run_regressor_1_thread,
+           "regressor_threads": run_regressor_threads,
            "numpy_closed_form": run_closed_form, "design_map": run_design_map}
 
 
 def reproduce_compute(quick: bool):
     """Seconds of the compute part of ``exopin reproduce`` (plots and files excluded)."""
-    import scipy.linalg  # noqa: F401  (import cost is not compute)
+    import scipy.linalg  # noqa: F401 - imported here: import cost is not compute
     import scipy.optimize  # noqa: F401
 
     from exopin.paper.claims import claims_table
@@ -334,15 +334,16 @@ def reproduce_compute(quick: bool):
         sensitivity_masses(cfg)
         sensitivity_phase(cfg)
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     figures()
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.process_time()
     sensitivity()
-    t2 = time.perf_counter()
+    t2, c2 = time.perf_counter(), time.process_time()
     figures()  # again, warm (bases cached, code paths hot)
     t3 = time.perf_counter()
     return {"figures_claims_frequencies_s": t1 - t0, "sensitivity_tables_s": t2 - t1,
-            "compute_total_s": t2 - t0, "figures_again_warm_s": t3 - t2}
+            "compute_total_s": t2 - t0, "compute_total_cpu_s": c2 - c0,
+            "figures_claims_frequencies_cpu_s": c1 - c0, "figures_again_warm_s": t3 - t2}
 
 
 # --------------------------------------------------------------------------- worker / driver
@@ -393,10 +394,23 @@ def spawn(args, name: str, save: str | None = None) -> dict:
         cmd.append("--full")
     if save:
         cmd += ["--save", save]
-    r = subprocess.run(cmd, capture_output=True, text=True)
+    r = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if r.returncode != 0:
         return {"error": (r.stderr.strip().splitlines() or ["failed"])[-1]}
     return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def spawn_median(args, name: str, save: str | None = None, repeat: int = 1, key: str = "seconds") -> dict:
+    """:func:`spawn` ``repeat`` times (fresh processes); the run with the median ``key``, all runs' values."""
+    runs = [spawn(args, name, save=save if i == 0 else None) for i in range(max(1, repeat))]
+    ok = [r for r in runs if key in r]
+    if not ok:
+        return runs[0]
+    ok.sort(key=lambda r: r[key])
+    best = dict(ok[(len(ok) - 1) // 2])
+    if len(runs) > 1:
+        best[f"{key}_runs"] = [r.get(key) for r in runs]
+    return best
 
 
 def agreement(a: dict, b: dict) -> dict:
@@ -424,6 +438,9 @@ def main(argv=None) -> int:
     ap.add_argument("--full", action="store_true", help="run (a) and (b) to the end (no time budget)")
     ap.add_argument("--budget", type=float, default=15.0, help="seconds for (a) and (b) per workload (15)")
     ap.add_argument("--workloads", default="reproduce,design_map", help="comma-separated: reproduce, design_map")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="runs of each fast measurement, in fresh processes; the median is reported (3)")
+    ap.add_argument("--no-cli", action="store_true", help="skip timing the whole `exopin reproduce` command")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     ap.add_argument("--save", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -444,10 +461,13 @@ def main(argv=None) -> int:
             "baseline_rss_mib the same after imports and set-up, before the timed compute",
             "plain_loop and rnea_in_parallel run until the time budget and are rated over the designs "
             "they finished (extrapolated) unless --full",
-            "threads: plain_loop 1; rnea_in_parallel = CPUs (OpenMP); regressor: blocks over up to 4 threads "
-            "(engine.METRIC_THREADS) plus BLAS; numpy_closed_form: NumPy, one thread",
+            "threads: plain_loop 1; rnea_in_parallel = CPUs (OpenMP); regressor and numpy_closed_form: one "
+            "(NumPy; BLAS for the small products); regressor_threads: the engine's blocks over the CPUs "
+            "(engine.METRIC_THREADS = None)",
             "speedups use wall time (seconds); *_cpu_time variants use process CPU time (all threads), "
             "less sensitive to other load on the machine (see load_average_*)",
+            "every measurement but plain_loop and rnea_in_parallel (which run for the budget) is repeated "
+            "--repeat times in fresh processes and the median run is reported (seconds_runs lists them)",
         ],
         "workloads": {},
     }
@@ -459,7 +479,8 @@ def main(argv=None) -> int:
             saved = {}
             for method in METHODS:
                 path = os.path.join(tmp, f"{wl}_{method}.npz")
-                res = spawn(args, f"{wl}:{method}", save=path)
+                res = spawn_median(args, f"{wl}:{method}", save=path,
+                                   repeat=1 if method in ("plain_loop", "rnea_in_parallel") else args.repeat)
                 res["extrapolated"] = bool(res.get("designs_done", 0) < len(designs))
                 if "samples_per_s" in res:
                     res["seconds_full_workload"] = entry["samples"] / res["samples_per_s"]
@@ -467,7 +488,7 @@ def main(argv=None) -> int:
                 if os.path.exists(path):
                     saved[method] = dict(np.load(path))
             if wl == "design_map":
-                res = spawn(args, f"{wl}:design_map")
+                res = spawn_median(args, f"{wl}:design_map", repeat=args.repeat)
                 if "seconds" in res:
                     res["samples_per_s"] = entry["samples"] / res["seconds"]
                 entry["methods"]["design_map_end_to_end"] = res
@@ -486,8 +507,19 @@ def main(argv=None) -> int:
                 entry["agreement_detail_plain_loop"] = agreement(saved.get("plain_loop", saved["regressor"]),
                                                                  saved["regressor"])
             report["workloads"][wl] = entry
-        rc = spawn(args, "reproduce_compute")
+        rc = spawn_median(args, "reproduce_compute", repeat=args.repeat, key="compute_total_s")
         report["reproduce_compute"] = rc
+        if not args.no_cli:
+            exe = Path(sys.executable).with_name("exopin")
+            cmd = [str(exe), "reproduce", "-q", "-o", os.path.join(tmp, "study")]
+            if args.quick:
+                cmd += ["--no-sensitivity", "--n-omega", "20"]
+            t0 = time.perf_counter()
+            r = subprocess.run(cmd, capture_output=True, text=True, check=False)
+            total = time.perf_counter() - t0
+            rc["exopin_reproduce_cli"] = {"command": " ".join(["exopin", *cmd[1:3], "-o", "DIR", *cmd[5:]]),
+                                          "exit_status": r.returncode, "total_wall_s": total,
+                                          "note": "whole command: start-up, imports, compute, plots, files"}
     report["machine"]["load_average_end"] = os.getloadavg()
 
     dm = report["workloads"].get("design_map", {})
@@ -507,8 +539,10 @@ def main(argv=None) -> int:
             targets["design map: every method equals the regressor to 1e-9 relative"] = {
                 "value": max(agr.values()), "met": max(agr.values()) <= 1e-9}
     if "compute_total_s" in report.get("reproduce_compute", {}):
-        v = report["reproduce_compute"]["compute_total_s"]
-        targets["exopin reproduce: compute < 1 s (plots excluded)"] = {"value": v, "met": v < 1.0}
+        rc = report["reproduce_compute"]
+        v = rc["compute_total_s"]
+        targets["exopin reproduce: compute < 1 s (plots excluded)"] = {
+            "value": v, "cpu_seconds": rc.get("compute_total_cpu_s"), "met": v < 1.0}
     report["targets"] = targets
     if args.quick:
         report["notes"].append("--quick: small workloads; the targets refer to the full ones")

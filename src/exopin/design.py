@@ -266,9 +266,8 @@ class LegDesign:
             je = a.reflected_inertia if keep_inertia else None
             return replace(a, ratio=n, je=je)
 
-        new_hip, new_knee = act(self.hip, hip_n), act(self.knee, knee_n)
-        ankle = replace(self.ankle, ratio=ratio) if ratio is not None else self.ankle
-        return replace(self, hip=new_hip, knee=new_knee, ankle=ankle)
+        # the ankle actuator has no joint in the planar model: its ratio is left as it is
+        return replace(self, hip=act(self.hip, hip_n), knee=act(self.knee, knee_n))
 
     def with_inertia(self, je: float | None = None, *, hip: float | None = None,
                      knee: float | None = None) -> LegDesign:

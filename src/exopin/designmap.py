@@ -391,5 +391,5 @@ def design_map_frame_summary(df: pd.DataFrame) -> str:
             f"({len(df)} rows, metric {metric})")
 
 
-__all__ = ["AXIS_PARAMETERS", "MAX_CELLS", "check_axis", "build_designs", "design_map", "optimum_table",
-           "draw_design_map", "plot_design_map"]
+__all__ = ["AXIS_PARAMETERS", "MAX_CELLS", "build_designs", "check_axis", "design_map", "draw_design_map",
+           "optimum_table", "plot_design_map"]

@@ -43,8 +43,10 @@ METRIC_BLOCK = 1 << 17
 passes of the metric kernel over one block stay in the L2 cache."""
 METRIC_GROUP = 512
 """Variants whose unit-frequency parts :meth:`Basis.metric_chunks` holds at once."""
-METRIC_THREADS: int | None = None
-"""Threads of :meth:`Basis.metric_chunks` (None: the CPUs this process may use, at most 4)."""
+METRIC_THREADS: int | None = 1
+"""Threads of :meth:`Basis.metric_chunks` (None: the CPUs this process may use, at most 4).
+One by default: on the shared 2-core benchmark machine the threaded kernel was slower
+(tools/bench.py reports both)."""
 BASIS_CACHE_SIZE = 64
 """Regressor bases :meth:`Basis.for_design` keeps (least recently used dropped)."""
 BASIS_CACHE_MAX_ELEMENTS = 1_000_000
@@ -269,8 +271,8 @@ class Basis:
         row of ``params.inertial`` in the group (a design map of ratios x masses
         has as many ideal pendulums as masses).
 
-        Blocks are spread over ``threads`` threads (default :data:`METRIC_THREADS`,
-        else the CPUs this process may use, at most 4) when there are enough of them.
+        Blocks are spread over ``threads`` threads (default :data:`METRIC_THREADS`; None:
+        the CPUs this process may use, at most 4) when there are enough of them.
 
         Yields:
             ``(slice, dict)``: the variants' slice of ``params`` and metric -> (d, W, nv).

@@ -37,7 +37,8 @@ def check_output_path(path: str | os.PathLike[str], *, param: str = "output") ->
         raise OutputError(f"{param}: {str(p)!r} is a folder, expected a file path")
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
-        raise OutputError(f"{param}: folder {str(parent)!r} does not exist")
+        what = "is a file, not a folder" if parent.exists() else "does not exist"
+        raise OutputError(f"{param}: folder {str(parent)!r} {what}")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise OutputError(f"{param}: folder {str(parent)!r} is not writable")
     return p
@@ -58,7 +59,8 @@ def check_output_dir(path: str | os.PathLike[str], *, param: str = "outdir",
     if not p.exists():
         parent = p.parent if str(p.parent) else Path(".")
         if not parent.is_dir():
-            raise OutputError(f"{param}: folder {str(parent)!r} does not exist")
+            what = "is a file, not a folder" if parent.exists() else "does not exist"
+            raise OutputError(f"{param}: folder {str(parent)!r} {what}")
         if not os.access(parent, os.W_OK | os.X_OK):
             raise OutputError(f"{param}: folder {str(parent)!r} is not writable")
         if create:

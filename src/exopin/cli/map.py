@@ -19,6 +19,8 @@ def parse_axis(text: str, *, label: str = "x"):
     Raises:
         DesignError: naming the axis option, with the accepted forms and parameters.
     """
+    import argparse
+
     import numpy as np
 
     from ..designmap import AXIS_PARAMETERS, MAX_AXIS_VALUES, check_axis
@@ -39,7 +41,7 @@ def parse_axis(text: str, *, label: str = "x"):
     def value(s: str) -> float:
         try:
             return float(one(s))
-        except Exception:
+        except argparse.ArgumentTypeError:
             kind = f"a number, optionally with a unit of {unit}" if unit else "a plain number"
             raise DesignError(f"{name}: {s.strip()!r} is not a value ({kind})") from None
 
@@ -163,4 +165,4 @@ def run(args) -> int:
     return 0
 
 
-__all__ = ["add_parser", "run", "parse_axis"]
+__all__ = ["add_parser", "parse_axis", "run"]

@@ -15,7 +15,7 @@ def add_parser(sub, common):
                    help="statistic of the torque panels (rms)")
     p.add_argument("--power-stat", choices=("rms", "peak", "mean_abs", "mean"), default="rms",
                    help="statistic of the power panels (rms)")
-    p.add_argument("--engine", choices=("regressor", "reference"), default="regressor", help="dynamics engine")
+    p.add_argument("--engine", choices=("regressor", "reference", "parallel"), default="regressor", help="dynamics engine")
     p.add_argument("--no-sensitivity", action="store_true", help="skip the mass and phase sensitivity tables")
     p.add_argument("--freeswing", action="store_true",
                    help="add the free-swing section: simulated natural frequencies (~15 s)")

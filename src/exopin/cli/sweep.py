@@ -14,7 +14,7 @@ def add_parser(sub, common):
     p.add_argument("--n-omega", type=common.number(integer=True), default=200, help="number of frequencies (200)")
     p.add_argument("--spacing", choices=("linear", "log"), default="linear", help="frequency spacing")
     common.add_trajectory_options(p)
-    p.add_argument("--engine", choices=("regressor", "reference"), default="regressor",
+    p.add_argument("--engine", choices=("regressor", "reference", "parallel"), default="regressor",
                    help="batched regressor engine (default) or the per-sample RNEA reference")
     common.add_output(p, help="CSV or Parquet (.parquet) to write (default: standard output)")
     common.add_quiet(p)

@@ -18,6 +18,7 @@ import pandas as pd
 
 from ..design import LegDesign
 from ..metrics import natural_frequencies
+from ..engine import kinematic_model
 from ..model import load_model
 from .study import FigureData, StudyConfig
 
@@ -107,12 +108,14 @@ def fig10_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
         iv = _valley(th)
         valley = iv is not None
         wv = float(w[iv]) if valley else float("nan")
-        wn = d.markers[0 if joint == "hip" else 1]
+        # the heavy design's own resonances: its natural frequencies with Je (eq. 22 generalised)
+        fn = natural_frequencies(kinematic_model(d.spec.cases[heavy].design), armature=True)
+        near = valley and fn[0] * (1 - RANGE_TOLERANCE) <= wv <= fn[-1] * (1 + RANGE_TOLERANCE)
         out.append(Claim(f"fig10-valley-{joint}", "Fig. 10",
                          f"the heavy actuator's torque has a valley near the resonant frequency ({joint})",
-                         f"valley near w_hat = {wn:.2f} rad/s",
-                         f"valley at {wv:.2f} rad/s" if valley else "no valley",
-                         valley and abs(wv - wn) <= 0.5 * wn))
+                         "a valley near the resonance",
+                         (f"valley at {wv:.2f} rad/s" if valley else "no valley") +
+                         f"; its natural frequencies with Je: {fn[0]:.2f}, {fn[1]:.2f} rad/s", bool(near)))
     return out
 
 

@@ -194,7 +194,8 @@ def report_blocks(cfg: StudyConfig, figures: dict[int, FigureData], tables: dict
         B("heading", "Claims of Section III"),
         B("text", f"{n_hold} of {len(claims)} claims hold. 'fitted' marks the four Fig. 10 maxima used to fit "
                   "the two masses (physics.md); the other rows test the reproduction."),
-        B("table", claims[["figure", "claim", "paper", "ours", "holds", "fitted"]]),
+        B("table", claims[["figure", "claim", "paper", "ours", "holds"]].assign(
+            used_in_fit=claims["fitted"].map({True: "fitted", False: ""}))),
         B("heading", "Frequencies"),
         B("table", tables["frequencies.csv"]),
     ]
