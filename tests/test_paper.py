@@ -230,8 +230,10 @@ def test_claims_follow_the_assumed_masses(quick):
     assert (std.claim == heavy.claim).all()  # 'paper' may quote w_hat, which moves with the masses
     changed = set(std.index[std.ours != heavy.ours])
     # m_knee = m1 sits at the knee joint: it loads the hip, while the knee torque depends on m2 only
+    # (the valley rows also quote the heavy design's natural frequencies, which depend on m1)
     assert {f"fig10-{c}-hip" for c in ("power-max", "torque-max", "power-range")} <= changed, sorted(changed)
-    assert not {i for i in changed if i.startswith("fig10-") and i.endswith("-knee")}, sorted(changed)
+    knee_torque_rows = {i for i in changed if i.startswith("fig10-") and i.endswith("-knee")} - {"fig10-valley-knee"}
+    assert not knee_torque_rows, sorted(changed)
     # and the standard configuration gives back the CLI's table exactly
     cfg0 = quick_config()
     again = claims_table({n: compute_figure(s, cfg0) for n, s in ((s.number, s) for s in all_figures())}, cfg0)
@@ -311,7 +313,7 @@ def test_bad_outdir_is_one_line(case, tmp_path, exopin_exe, request):
     if case == "is-a-file":
         out, word = afile, "is a file"
     elif case == "parent-is-a-file":
-        out, word = afile / "out", "does not exist"
+        out, word = afile / "out", "is a file, not a folder"
     else:
         ro = request.getfixturevalue("readonly_folder")
         out, word = (ro / "out", "") if case == "parent-not-writable" else (ro, "")
