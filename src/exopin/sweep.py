@@ -161,10 +161,10 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
     for _, it in resolved:
         leg_nv = it.nv if isinstance(it, LegModel) else 2
         if leg_nv != nv:
-            label = it.name if isinstance(it, LegModel) else it.name
-            raise TrajectoryError(f"trajectory: drives {nv} joints but {label} has {leg_nv}")
+            raise TrajectoryError(f"trajectory: drives {nv} joints but {it.name} has {leg_nv}")
         if isinstance(it, LegModel):
-            it.require_leg() if nv == 2 else None
+            if nv == 2:
+                it.require_leg()
             joint_names = joint_names or it.joint_names
 
     def store(idx: list[int], metrics: dict[str, np.ndarray]) -> None:

@@ -40,7 +40,8 @@ def run(args) -> int:
         if args.omega is None:
             raise TrajectoryError("omega: required (a finite number in (0, 10000] rad/s), e.g. --omega 4")
         samples = Common.trajectory_from_args(args).sample(args.omega, args.samples, args.derivative)
-    leg.require_leg() if samples.q.shape[1] == 2 else None
+    if samples.q.shape[1] == 2:
+        leg.require_leg()
     df = swing_frame(leg, samples, parts=args.parts)
     if args.output is None:
         sys.stdout.write(table_bytes(df).decode())
