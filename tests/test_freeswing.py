@@ -277,3 +277,25 @@ def test_report_section_shows_the_fig5_fig7_trends():
     assert "decreases / decreases with Je" in sec.markdown
     assert "symmetric in l1 and l2" in sec.markdown
     assert len(sec.figure.axes) == 2
+
+
+def test_cli_writes_the_free_swing_animation(tmp_path):
+    """``exopin freeswing --html`` writes one self-contained page animating the simulated swing."""
+    import numpy as np
+    import pandas as pd
+
+    from exopin import viz
+    from exopin.cli import main
+
+    page = tmp_path / "free.html"
+    csv = tmp_path / "free.csv"
+    rc = main(["freeswing", "--no-coulomb", "--release-deg", "10", "--duration", "2",
+               "-o", str(csv), "--no-png", "--html", str(page)])
+    assert rc == 0
+    text = page.read_text(encoding="utf-8")
+    assert 'src="http' not in text and "https://" not in text
+    anims = [c for c in viz.page_commands(text) if c["type"] == "set_animation"]
+    assert len(anims) == 1
+    df = pd.read_csv(csv)
+    assert abs(df["t"].iloc[-1] - 2.0) < 1e-9
+    assert np.ptp(df["q_hip"]) > np.radians(5)  # the animated motion really swings

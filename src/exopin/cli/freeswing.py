@@ -27,6 +27,8 @@ def add_parser(sub, common):
     p.add_argument("--png", help="PNG of the time response (default: the CSV path with .png; "
                                  "none when the CSV goes to standard output)")
     p.add_argument("--no-png", action="store_true", help="do not write the PNG")
+    p.add_argument("--html", metavar="PAGE", help="also write the free swing as a meshcat animation "
+                   "(one self-contained HTML page, like exopin view)")
     p.add_argument("--map", metavar="PNG", help="also write the transparency map (natural "
                    "frequency vs Je and N) to this PNG, and its table beside it as CSV")
     return p
@@ -102,7 +104,7 @@ def run(args) -> int:
             png = args.png
         elif args.output is not None:
             png = str(Path(args.output).with_suffix(".png"))
-    for path in (args.output, png, args.map):
+    for path in (args.output, png, args.map, args.html):
         if path is not None:
             check_output_path(path)
     leg = Common.leg_from_args(args)
@@ -117,6 +119,12 @@ def run(args) -> int:
     else:
         write_table(df, args.output)
         sys.stdout.write(_summary(sw, lin, meas))
+    if args.html is not None:
+        from ..freeswing import animation_frames
+        from ..viz import LegSwing, write_swing_html
+
+        t, q = animation_frames(sw)
+        write_swing_html(args.html, LegSwing(leg, t, q, label=f"{leg.name}: free swing"))
     if png is not None:
         atomic_write(png, _png_bytes(plot_swing(sw, lin)))
     if args.map is not None:
