@@ -162,8 +162,13 @@ class Common:
         p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
 
 
-def build_parser() -> Parser:
-    """The top-level parser with every available command."""
+def build_parser(only: str | None = None) -> Parser:
+    """The top-level parser with every available command.
+
+    With ``only``, that command gets its full options and the others a bare entry,
+    so a command does not pay for importing what the other commands' options need
+    (the result of parsing a command line that starts with ``only`` is the same).
+    """
     parser = Parser(prog="exopin", description="Actuator design for gait-training exoskeletons "
                     "(Andrade & Bonato 2021, ExoRoboWalker).")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
@@ -175,9 +180,17 @@ def build_parser() -> Parser:
             if e.name == f"{__name__}.{name}":
                 continue
             raise
+        if only is not None and name != only:
+            sub.add_parser(name)
+            continue
         p = mod.add_parser(sub, Common)
         p.set_defaults(_run=mod.run)
     return parser
+
+
+def _command_of(argv: list[str]) -> str | None:
+    """The command a command line names, if its first word is one."""
+    return argv[0] if argv and argv[0] in COMMANDS else None
 
 
 _SHOWN: set[str] = set()
@@ -224,9 +237,10 @@ def main(argv: list[str] | None = None) -> int:
     _SHOWN.clear()
     warnings.showwarning = _one_line_warning
     warnings.simplefilter("always", ExopinWarning)
-    parser = build_parser()
+    words = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(only=_command_of(words))
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(words)
     except SystemExit as e:
         return int(e.code or 0)
     previous = _catch_sigterm()
