@@ -446,3 +446,17 @@ def test_a_changed_statistic_redraws_the_figures(quick, exopin_exe, tmp_path):
     assert (out / "fig8.png").read_bytes() == figure_bytes(fig, "png")
     assert (out / "fig8.svg").read_bytes() == figure_bytes(fig, "svg")
     assert (out / "fig8.png").read_bytes() != (a / "fig8.png").read_bytes()
+
+
+def test_markdown_sections_become_html_tables():
+    """A verbatim Markdown section (the free-swing one) reaches report.html as headings, paragraphs
+    and tables, escaped."""
+    from exopin.paper.report import Block, to_html
+
+    page = to_html("t", [Block("markdown", "## Free <swing>\n\nline one\nline two\n\n| a | b |\n|---|---|\n"
+                                           "| 1 | x<y |\n\nafter\n- one\n  cont.\n- two")])
+    assert "<h2>Free &lt;swing&gt;</h2>" in page
+    assert "<p>line one line two</p>" in page
+    assert "<table><tr><th>a</th><th>b</th></tr><tr><td>1</td><td>x&lt;y</td></tr></table>" in page
+    assert "<p>after</p>" in page and "|---|" not in page
+    assert "<ul><li>one cont.</li><li>two</li></ul>" in page

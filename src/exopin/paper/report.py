@@ -87,9 +87,59 @@ def to_html(title: str, blocks: list[Block]) -> str:
                 rows.append("<tr>" + "".join(cells) + "</tr>")
             out.append(f"<table><tr>{head}</tr>{''.join(rows)}</table>")
         elif b.kind == "markdown":
-            out.append(f"<pre>{e(str(b.content).strip())}</pre>")
+            out.append(_markdown_html(str(b.content)))
         elif b.kind == "figure":
             out.append(f'<figure><img src="{e(str(b.content))}" alt="{e(b.caption)}">'
                        f"<figcaption>{e(b.caption)}</figcaption></figure>")
     out.append("</body></html>")
     return "\n".join(out) + "\n"
+
+
+def _markdown_html(text: str) -> str:
+    """The small Markdown subset sections use (headings, paragraphs, lists, pipe tables) as HTML."""
+    e = html.escape
+    out: list[str] = []
+    para: list[str] = []
+    items: list[str] = []
+    table: list[list[str]] = []
+
+    def flush() -> None:
+        if para:
+            out.append(f"<p>{e(' '.join(para))}</p>")
+            para.clear()
+        if items:
+            out.append("<ul>" + "".join(f"<li>{e(i)}</li>" for i in items) + "</ul>")
+            items.clear()
+        if table:
+            head, *rows = [r for r in table if not all(set(c) <= set("-: ") for c in r)]
+            out.append("<table><tr>" + "".join(f"<th>{e(c)}</th>" for c in head) + "</tr>"
+                       + "".join("<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>" for r in rows)
+                       + "</table>")
+            table.clear()
+
+    for line in text.splitlines():
+        stripped = line.strip()
+        if stripped.startswith("|"):
+            if para:
+                flush()
+            table.append([c.strip() for c in stripped.strip("|").split("|")])
+            continue
+        if table:
+            flush()
+        if not stripped:
+            flush()
+        elif stripped.startswith("#"):
+            flush()
+            level = min(len(stripped) - len(stripped.lstrip("#")), 6)
+            out.append(f"<h{level}>{e(stripped.lstrip('#').strip())}</h{level}>")
+        elif stripped.startswith("- "):
+            if para:
+                out.append(f"<p>{e(' '.join(para))}</p>")
+                para.clear()
+            items.append(stripped[2:])
+        elif items:
+            items[-1] += " " + stripped
+        else:
+            para.append(stripped)
+    flush()
+    return "\n".join(out)

@@ -163,8 +163,7 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         plt.close(section.figure)
         for name, df in section.tables.items():
             _write_if_changed(folder / f"freeswing_{name}.csv", table_bytes(df))
-        blocks += [rp.Block("heading", "Free swing (beyond the paper)"),
-                   rp.Block("markdown", section.markdown),
+        blocks += [rp.Block("markdown", section.markdown),
                    rp.Block("figure", "freeswing.png", caption="Simulated vs linearised natural frequencies "
                                                               "of the unpowered leg (Figs. 5 and 7 trends).")]
         paths["freeswing.png"] = folder / "freeswing.png"
