@@ -145,6 +145,29 @@ class Common:
                        help="knee 32.5(1 - cos wt) (default) or 32.5(1 + sin wt)")
 
     @staticmethod
+    def add_swing_options(p: argparse.ArgumentParser) -> None:
+        """``--omega``, ``--trajectory CSV``, ``--rule`` and the trajectory options (one period)."""
+        p.add_argument("--omega", type=number("rad/s"), help="leg-oscillation frequency [rad/s] "
+                       "(required unless --trajectory gives it)")
+        p.add_argument("--trajectory", help="CSV of one period: t, q_hip, q_knee [s, rad]")
+        p.add_argument("--rule", choices=("spectral", "spline", "backward"), default="spectral",
+                       help="derivative rule of a --trajectory CSV (spectral)")
+        Common.add_trajectory_options(p)
+
+    @staticmethod
+    def samples_from_args(args: argparse.Namespace):
+        """The joint states of one period that :meth:`add_swing_options` describe."""
+        from ..exceptions import TrajectoryError
+        from ..trajectory import SampledTrajectory, check_omega
+
+        if args.trajectory:
+            traj = SampledTrajectory.from_csv(args.trajectory, rule=args.rule)
+            return traj.sample(check_omega(args.omega) if args.omega is not None else None)
+        if args.omega is None:
+            raise TrajectoryError("omega: required (a finite number in (0, 10000] rad/s), e.g. --omega 4")
+        return Common.trajectory_from_args(args).sample(args.omega, args.samples, args.derivative)
+
+    @staticmethod
     def trajectory_from_args(args: argparse.Namespace):
         """The trajectory the options describe."""
         from ..trajectory import PaperSwing

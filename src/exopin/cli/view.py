@@ -21,12 +21,7 @@ def add_parser(sub, common):
                    help="URDF files of designs to show beside the first (e.g. two more for Fig. 10)")
     p.add_argument("--label", metavar="TEXT", action="append", default=[],
                    help="label of each design in order (default: the design names); repeat per design")
-    p.add_argument("--omega", type=common.number("rad/s"), help="leg-oscillation frequency [rad/s] "
-                   "(required unless --trajectory gives it)")
-    p.add_argument("--trajectory", help="CSV of one period: t, q_hip, q_knee [s, rad]")
-    p.add_argument("--rule", choices=("spectral", "spline", "backward"), default="spectral",
-                   help="derivative rule of a --trajectory CSV (spectral)")
-    common.add_trajectory_options(p)
+    common.add_swing_options(p)
     g = p.add_argument_group("display")
     g.add_argument("--torque", choices=("total", "ideal"), default="total",
                    help="torque that colours the actuators: eq. 3 (total) or the ideal reference")
@@ -70,18 +65,9 @@ def _check_options(args) -> None:
 
 
 def _samples(args):
-    from ..exceptions import TrajectoryError
-    from ..trajectory import SampledTrajectory, check_omega
-
     from . import Common
 
-    if args.trajectory:
-        traj = SampledTrajectory.from_csv(args.trajectory, rule=args.rule)
-        omega = check_omega(args.omega) if args.omega is not None else None
-        return traj.sample(omega)
-    if args.omega is None:
-        raise TrajectoryError("omega: required (a finite number in (0, 10000] rad/s), e.g. --omega 4")
-    return Common.trajectory_from_args(args).sample(args.omega, args.samples, args.derivative)
+    return Common.samples_from_args(args)
 
 
 def swings_from_args(args):
