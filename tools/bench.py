@@ -216,23 +216,10 @@ def run_design_map(designs, w, n, budget, kx=50, ky=50):
 
 
 def _stats_block(t, s1, ww, n, ideal_p2p, out, ds, ws):
-    """The engine's reductions on a (d, w, nv, n) torque block (same operations, same order)."""
-    tmax, tmin = t.max(axis=-1), t.min(axis=-1)
-    tsq = np.einsum("...k,...k->...", t, t)
-    np.multiply(t, s1, out=t)
-    psum = t.sum(axis=-1)
-    psq = np.einsum("...k,...k->...", t, t)
-    np.abs(t, out=t)
-    pabs, ppeak = t.sum(axis=-1), t.max(axis=-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        out["magnitude_db"][ds, ws] = 20.0 * np.log10((tmax - tmin) / ideal_p2p)
-    out["torque_rms"][ds, ws] = np.sqrt(tsq / n)
-    out["torque_peak"][ds, ws] = np.maximum(tmax, -tmin)
-    out["torque_p2p"][ds, ws] = tmax - tmin
-    out["power_rms"][ds, ws] = ww * np.sqrt(psq / n)
-    out["power_peak"][ds, ws] = ww * ppeak
-    out["power_mean_abs"][ds, ws] = ww * (pabs / n)
-    out["power_mean"][ds, ws] = ww * (psum / n)
+    """The engine's reductions on a (d, w, nv, n) torque block (the same function)."""
+    from exopin.engine import reduce_block
+
+    reduce_block(t, s1, ww, ideal_p2p, out, ds, ws)
 
 
 def run_closed_form(designs, w, n, budget):

@@ -329,23 +329,7 @@ class Basis:
 
             def work(ds: slice, ws: slice, x=x, out=out, inv=inv, ideal_p2p=ideal_p2p) -> None:
                 t = np.matmul(vand[ws], x[ds]).reshape(ds.stop - ds.start, -1, nv, n)
-                tmax, tmin = t.max(axis=-1), t.min(axis=-1)
-                tsq = np.einsum("...k,...k->...", t, t)
-                np.multiply(t, s1, out=t)  # P / omega
-                psum = t.sum(axis=-1)
-                psq = np.einsum("...k,...k->...", t, t)
-                np.abs(t, out=t)
-                pabs, ppeak = t.sum(axis=-1), t.max(axis=-1)
-                ww = wv[:, ws]
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    out["magnitude_db"][ds, ws] = 20.0 * np.log10((tmax - tmin) / ideal_p2p[inv[ds], ws])
-                out["torque_rms"][ds, ws] = np.sqrt(tsq / n)
-                out["torque_peak"][ds, ws] = np.maximum(tmax, -tmin)
-                out["torque_p2p"][ds, ws] = tmax - tmin
-                out["power_rms"][ds, ws] = ww * np.sqrt(psq / n)
-                out["power_peak"][ds, ws] = ww * ppeak
-                out["power_mean_abs"][ds, ws] = ww * (pabs / n)
-                out["power_mean"][ds, ws] = ww * (psum / n)
+                reduce_block(t, s1, wv[:, ws], ideal_p2p[inv[ds], ws], out, ds, ws)
 
             todo = list(blocks(d))
             if nthreads > 1 and len(todo) >= 2 * nthreads:
@@ -357,6 +341,32 @@ class Basis:
                 for ds, ws in todo:
                     work(ds, ws)
             yield sl, out
+
+
+def reduce_block(t: np.ndarray, s1: np.ndarray, ww: np.ndarray, ideal_p2p: np.ndarray,
+                 out: dict[str, np.ndarray], ds: slice, ws: slice) -> None:
+    """Every metric of a torque block ``t`` (d, w, nv, n; overwritten) into ``out[m][ds, ws]``.
+
+    ``s1`` is dq/dphi (nv, n), so ``t * s1`` is the power divided by omega; ``ww``
+    the frequencies (1, w, 1); ``ideal_p2p`` the reference's p2p (d, w, nv).
+    """
+    n = t.shape[-1]
+    tmax, tmin = t.max(axis=-1), t.min(axis=-1)
+    tsq = np.einsum("...k,...k->...", t, t)
+    np.multiply(t, s1, out=t)  # P / omega
+    psum = t.sum(axis=-1)
+    psq = np.einsum("...k,...k->...", t, t)
+    np.abs(t, out=t)
+    pabs, ppeak = t.sum(axis=-1), t.max(axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out["magnitude_db"][ds, ws] = 20.0 * np.log10((tmax - tmin) / ideal_p2p)
+    out["torque_rms"][ds, ws] = np.sqrt(tsq / n)
+    out["torque_peak"][ds, ws] = np.maximum(tmax, -tmin)
+    out["torque_p2p"][ds, ws] = tmax - tmin
+    out["power_rms"][ds, ws] = ww * np.sqrt(psq / n)
+    out["power_peak"][ds, ws] = ww * ppeak
+    out["power_mean_abs"][ds, ws] = ww * (pabs / n)
+    out["power_mean"][ds, ws] = ww * (psum / n)
 
 
 def evaluate_parts(phase: PhaseSamples, params: Params, inertial, coriolis, gravity, w) -> Batch:

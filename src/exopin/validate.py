@@ -256,18 +256,8 @@ def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
 
 
 def _inverse(ml: MujocoLeg, q, qd, qdd) -> np.ndarray:
-    import mujoco
-
-    m, d, idx = ml.model, ml.data, ml.dof
-    n = q.shape[0]
-    out = np.empty((n, len(idx)))
-    for k in range(n):
-        d.qpos[idx] = q[k]
-        d.qvel[idx] = qd[k]
-        d.qacc[idx] = qdd[k]
-        mujoco.mj_inverse(m, d)
-        out[k] = d.qfrc_inverse[idx]
-    return out
+    """``mj_inverse`` at each state: the joint forces only."""
+    return _inverse_with_friction(ml, q, qd, qdd)[0]
 
 
 @dataclass(frozen=True)
