@@ -7,10 +7,10 @@
 * ``random_states(rng, n)``: random joint states (q, qd, qdd).
 * ``foreign_urdf``: example-robot-data's ``double_pendulum_simple.urdf``,
   located through the example_robot_data package.
-* ``closed_form``: the independent oracle of tests/test_closed_form.py.
+* ``closed_form``: the independent oracle of tests/oracle.py.
 
 The tests folder is put on ``sys.path`` so that test modules can import the
-oracle (``import test_closed_form as cf``) under any pytest import mode.
+oracle (``import oracle as cf``) under any pytest import mode.
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ def random_design(rng: np.random.Generator, name: str = "rand", *, thigh: float 
                   shank: float | None = None, friction: bool | None = None,
                   je_direct: bool | None = None, gravity: bool = False):
     """A random valid design (imports exopin lazily so collection stays light)."""
-    from exopin.design import Actuator, LegDesign
+    from exopin.leg.design import Actuator, LegDesign
 
     def joint(role: str) -> Actuator:
         ratio = float(rng.uniform(30.0, 200.0))
@@ -72,7 +72,7 @@ def random_states(rng: np.random.Generator, n: int):
 
 def leg_params(design):
     """The oracle's parameter record of a design (read from the design's fields)."""
-    import test_closed_form as cf
+    import oracle as cf
 
     return cf.Leg(l1=design.thigh, l2=design.shank, m1=design.knee.mass, m2=design.ankle.mass,
                   je1=design.je[0], je2=design.je[1], tc1=design.coulomb[0], tc2=design.coulomb[1],
@@ -128,3 +128,18 @@ def no_warnings():
     with warnings.catch_warnings():
         warnings.simplefilter("error", ExopinWarning)
         yield
+
+def metrics_close(got: dict, want: dict, tol: float) -> None:
+    """Metrics agree to ``tol`` relative (scale: the metric's largest value per design and joint over
+    frequency; power_mean, ~0 without friction, is scaled by power_rms; magnitude_db in dB)."""
+    from exopin.analysis.metrics import METRICS
+
+    for m in METRICS:
+        g, w = np.asarray(got[m]), np.asarray(want[m])
+        assert g.shape == w.shape, m
+        if m == "magnitude_db":
+            np.testing.assert_allclose(g, w, rtol=0, atol=20 / np.log(10) * tol * 10, err_msg=m)
+            continue
+        ref = np.asarray(want["power_rms"]) if m == "power_mean" else w
+        scale = np.max(np.abs(ref), axis=-2, keepdims=True)
+        assert np.all(np.abs(g - w) <= tol * scale), m

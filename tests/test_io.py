@@ -360,8 +360,8 @@ def test_oversized_xml_is_refused(monkeypatch):
 
 
 def test_safe_xml_parses():
-    from exopin.design import EXOROBOWALKER
-    from exopin.urdf import render_urdf
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.leg.urdf import render_urdf
 
     root = parse_xml(render_urdf(EXOROBOWALKER))
     assert root.tag == "robot" and root.get("name") == EXOROBOWALKER.name
@@ -371,7 +371,7 @@ def test_unsafe_urdf_never_reaches_pinocchio(monkeypatch):
     """load_model parses safely first: Pinocchio's parser is not even called."""
     import pinocchio as pin
 
-    from exopin.model import load_model
+    from exopin.leg.model import load_model
 
     called = []
     monkeypatch.setattr(pin, "buildModelFromXML", lambda *a, **k: called.append(1))
@@ -383,7 +383,7 @@ def test_unsafe_urdf_never_reaches_pinocchio(monkeypatch):
 
 @pytest.mark.parametrize("name", ["", "1abc", "a b", "a/b", "../x", 'a"b', "a<b", "a&b", "x" * 65, "é"])
 def test_unsafe_design_names_are_refused(name):
-    from exopin.design import EXOROBOWALKER
+    from exopin.leg.design import EXOROBOWALKER
     from exopin.exceptions import DesignError
 
     with pytest.raises(DesignError, match="name"):
@@ -391,8 +391,8 @@ def test_unsafe_design_names_are_refused(name):
 
 
 def test_variant_names_are_safe():
-    from exopin.design import NAME_PATTERN
-    from exopin.variants import build_variants
+    from exopin.leg.design import NAME_PATTERN
+    from exopin.leg.variants import build_variants
 
     for _, d in build_variants({"ratio": [30.5, 1e2], "mass_scale": [0.5], "friction": [False]}):
         assert NAME_PATTERN.match(d.name)
@@ -402,9 +402,9 @@ def test_variant_names_are_safe():
                          ids=["markup", "space", "dash-first", "non-ascii", "too-long"])
 def test_unsafe_urdf_names_are_refused(bad):
     """Link and joint names of any URDF reach tables, file names and HTML pages: a safe pattern."""
-    from exopin.design import EXOROBOWALKER
-    from exopin.model import load_model
-    from exopin.urdf import render_urdf
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.leg.model import load_model
+    from exopin.leg.urdf import render_urdf
 
     text = render_urdf(EXOROBOWALKER)
     for target in ('"shank"', '"knee"'):
@@ -413,6 +413,6 @@ def test_unsafe_urdf_names_are_refused(bad):
 
 
 def test_foreign_urdf_names_pass(foreign_urdf):
-    from exopin.model import load_model
+    from exopin.leg.model import load_model
 
     assert load_model(foreign_urdf).nv == 2

@@ -1,7 +1,7 @@
 r"""Property-based tests (hypothesis) over random designs, states and trajectories.
 
 Every property is checked against a small closed form written here from the paper
-(Andrade & Bonato 2021) and physics.md, independent of exopin's physics:
+(Andrade & Bonato 2021) and docs/conventions.md, independent of exopin's physics:
 
 * eq. 1  Je = (J_m + J_HD + J_F) N^2 (or Je given directly),
 * eq. 2  tau_c(N) = 2.67 + 0.0167 N, b(N) = 0.0003 N^2 - 0.0064 N - 0.0079,
@@ -164,7 +164,7 @@ def oracle_params(raw: dict) -> P:
 
 
 def make_design(raw: dict, name: str = "prop"):
-    from exopin.design import Actuator, LegDesign
+    from exopin.leg.design import Actuator, LegDesign
 
     def act(role, j, mass):
         return Actuator(name=role, mass=mass, ratio=j["ratio"], je=j["je"], friction=j["friction"])
@@ -192,7 +192,7 @@ def motions(draw, max_harmonics: int = 3):
 
 
 def trajectory(m1, m2):
-    from exopin.trajectory import HarmonicTrajectory, JointMotion
+    from exopin.dynamics.trajectory import HarmonicTrajectory, JointMotion
 
     return HarmonicTrajectory((JointMotion(m1[0], m1[1]), JointMotion(m2[0], m2[1])), label="random")
 
@@ -213,9 +213,9 @@ def close(got, want, rtol: float = 1e-9) -> None:
 @PROPERTY
 @given(raw=legs(), x=states(6))
 def test_rnea_matches_closed_form(raw, x):
-    from exopin.dynamics import inverse_dynamics
-    from exopin.model import load_model
-    from exopin.trajectory import Samples
+    from exopin.dynamics.inverse import inverse_dynamics
+    from exopin.leg.model import load_model
+    from exopin.dynamics.trajectory import Samples
 
     q, qd, qdd = x
     p = oracle_params(raw)
@@ -234,7 +234,7 @@ def test_rnea_matches_closed_form(raw, x):
        derivative=st.sampled_from(["analytic", "backward"]))
 def test_regressor_engine_matches_closed_form_along_trajectories(raw, m1, m2, omega, n, derivative):
     """The batched engine (kinematic model, regressor basis) equals eq. 3 at every sample."""
-    from exopin.engine import Basis, design_params
+    from exopin.dynamics.regressor import Basis, design_params
 
     traj = trajectory(m1, m2)
     phase = traj.phase_samples(n, derivative)
@@ -268,9 +268,9 @@ def test_energy_balance_over_a_period(raw, m1, m2, omega):
     work of the conservative torques is the change of T + V (eqs. 6-7)."""
     from scipy.integrate import simpson
 
-    from exopin.dynamics import inverse_dynamics
-    from exopin.metrics import period_metrics
-    from exopin.model import load_model
+    from exopin.dynamics.inverse import inverse_dynamics
+    from exopin.analysis.metrics import period_metrics
+    from exopin.leg.model import load_model
 
     n = 2048
     p = oracle_params(raw)
@@ -303,8 +303,8 @@ def test_mass_matrix_symmetric_positive_definite(raw, q):
     """M from RNEA columns (not symmetrised) is symmetric, positive definite and equals eq. 10."""
     import pinocchio as pin
 
-    from exopin.dynamics import mass_matrix
-    from exopin.model import load_model
+    from exopin.dynamics.inverse import mass_matrix
+    from exopin.leg.model import load_model
 
     q = np.array(q)
     p = oracle_params(raw)
@@ -338,8 +338,8 @@ def linear_params(draw):
 
 def linear_design(lengths, g, v):
     """A design with exactly the parameters ``v`` (Je given; flat friction laws tau_c, b)."""
-    from exopin.design import Actuator, LegDesign
-    from exopin.friction import FrictionLaw
+    from exopin.leg.design import Actuator, LegDesign
+    from exopin.leg.friction import FrictionLaw
 
     def act(role, mass, je, tc, b):
         return Actuator(name=role, mass=mass, ratio=100.0, je=je,
@@ -354,9 +354,9 @@ def linear_design(lengths, g, v):
 @given(lengths=st.tuples(floats(0.2, 0.8), floats(0.2, 0.8)), a=linear_params(), b=linear_params(),
        lam=floats(0.0, 1.0), k=floats(0.1, 1.0), x=states(5))
 def test_tau_is_linear_in_masses_inertia_and_friction(lengths, a, b, lam, k, x):
-    from exopin.dynamics import inverse_dynamics
-    from exopin.model import load_model
-    from exopin.trajectory import Samples
+    from exopin.dynamics.inverse import inverse_dynamics
+    from exopin.leg.model import load_model
+    from exopin.dynamics.trajectory import Samples
 
     q, qd, qdd = x
     s = Samples(1.0, np.arange(len(q), dtype=float), q, qd, qdd)
@@ -383,8 +383,8 @@ def test_magnitude_db_invariant_under_a_consistent_change_of_time_unit(raw, c, o
     magnitude_db (a ratio of torques) does not change."""
     from dataclasses import replace
 
-    from exopin.friction import CSD20
-    from exopin.sweep import evaluate
+    from exopin.leg.friction import CSD20
+    from exopin.analysis.sweep import evaluate
 
     d = make_design(raw, "unit_s")
     law = replace(CSD20, c0=CSD20.c0 * c * c, c1=CSD20.c1 * c * c, b2=CSD20.b2 * c, b1=CSD20.b1 * c,
@@ -414,8 +414,8 @@ def test_magnitude_db_invariant_under_a_consistent_change_of_time_unit(raw, c, o
 def test_sweep_independent_of_order_and_company(raws, perm_seed, omegas):
     """Shuffling the designs, or sweeping one alone, gives the same numbers for it; the
     reference engine (per-sample RNEA) agrees with the batched one."""
-    from exopin.metrics import METRICS
-    from exopin.sweep import evaluate
+    from exopin.analysis.metrics import METRICS
+    from exopin.analysis.sweep import evaluate
 
     designs = [make_design(r, f"d{i}") for i, r in enumerate(raws)]
     w = np.array(omegas)
@@ -436,9 +436,9 @@ def test_sweep_independent_of_order_and_company(raws, perm_seed, omegas):
        omegas=st.lists(floats(0.1, 10.0), min_size=1, max_size=9, unique=True),
        block=st.integers(1, 5000), group=st.integers(1, 8), max_elements=st.integers(1, 5000))
 def test_results_independent_of_chunk_size(raws, omegas, block, group, max_elements):
-    from exopin.engine import Basis, Params, design_params
-    from exopin.metrics import METRICS, period_metrics
-    from exopin.trajectory import PaperSwing
+    from exopin.dynamics.regressor import Basis, Params, design_params
+    from exopin.analysis.metrics import METRICS, period_metrics
+    from exopin.dynamics.trajectory import PaperSwing
 
     designs = [make_design(r, f"c{i}") for i, r in enumerate(raws)]
     phase = PaperSwing().phase_samples(32)

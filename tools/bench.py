@@ -13,15 +13,15 @@ it measures, on the same machine in one run, every metric of every design at
 every frequency computed by
 
 a. ``plain_loop``: the obvious Python loop, one ``pin.rnea`` per sample (with the
-   armature), plus the friction of eq. 2 and ``exopin.metrics.period_metrics``;
+   armature), plus the friction of eq. 2 and ``exopin.analysis.metrics.period_metrics``;
 b. ``rnea_in_parallel``: ``pin.rneaInParallel`` over all samples of a design, one
-   ``pin.ModelPool`` per design (:mod:`exopin.parallel`);
-c. ``regressor``: exopin's regressor engine (:func:`exopin.sweep.evaluate`, the default);
+   ``pin.ModelPool`` per design (:mod:`exopin.dynamics.inverse.parallel`);
+c. ``regressor``: exopin's regressor engine (:func:`exopin.analysis.sweep.evaluate`, the default);
 d. ``numpy_closed_form``: eqs. 10-13 of the paper written out in vectorised NumPy
    (in this file), with the same cache-blocked reductions as the engine, so the
    comparison isolates how the torques are obtained;
 
-plus, for the map, the library's :func:`exopin.designmap.design_map` end to end
+plus, for the map, the library's :func:`exopin.analysis.designmap.design_map` end to end
 (designs built, evaluated, tidy table), and the compute part of ``exopin
 reproduce`` (every figure's data, the claims, the frequency and sensitivity
 tables; plots and files excluded). Every measurement runs in a fresh Python
@@ -67,7 +67,7 @@ BLOCK = 1 << 17
 
 def workload(name: str, quick: bool):
     """(designs, omegas, samples, description) of a workload."""
-    from exopin.design import EXOROBOWALKER
+    from exopin.leg.design import EXOROBOWALKER
 
     if name == "reproduce":
         designs, source = reproduce_designs(EXOROBOWALKER)
@@ -88,8 +88,8 @@ def map_axes(kx: int, ky: int):
 
 
 def map_designs(kx: int, ky: int):
-    from exopin.design import EXOROBOWALKER
-    from exopin.designmap import build_designs
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.analysis.designmap import build_designs
 
     xs, ys = map_axes(kx, ky)
     return build_designs(EXOROBOWALKER, "ratio", xs, "mass_scale", ys)
@@ -134,10 +134,10 @@ def run_plain_loop(designs, w, n, budget):
     """(a) one pin.rnea per sample (armature included), friction, period_metrics."""
     import pinocchio as pin
 
-    from exopin.engine import kinematic_model
-    from exopin.friction import friction_torque
-    from exopin.metrics import METRICS, period_metrics
-    from exopin.trajectory import PaperSwing
+    from exopin.dynamics.inverse.regressor import kinematic_model
+    from exopin.leg.friction import friction_torque
+    from exopin.analysis.metrics import METRICS, period_metrics
+    from exopin.dynamics.inverse.trajectory import PaperSwing
 
     phase = PaperSwing().phase_samples(n, "analytic")
     out = {m: np.empty((len(designs), len(w), 2)) for m in METRICS}
@@ -165,11 +165,11 @@ def run_plain_loop(designs, w, n, budget):
 
 
 def run_parallel(designs, w, n, budget):
-    """(b) rneaInParallel, one ModelPool per design (exopin.parallel)."""
-    from exopin.engine import kinematic_model
-    from exopin.metrics import METRICS
-    from exopin.parallel import ParallelRNEA, default_threads, period_metrics_parallel
-    from exopin.trajectory import PaperSwing
+    """(b) rneaInParallel, one ModelPool per design (exopin.dynamics.inverse.parallel)."""
+    from exopin.dynamics.inverse.regressor import kinematic_model
+    from exopin.analysis.metrics import METRICS
+    from exopin.dynamics.inverse.parallel import ParallelRNEA, default_threads, period_metrics_parallel
+    from exopin.dynamics.inverse.trajectory import PaperSwing
 
     phase = PaperSwing().phase_samples(n, "analytic")
     threads = default_threads()
@@ -189,7 +189,7 @@ def run_parallel(designs, w, n, budget):
 
 def run_regressor(designs, w, n, budget):
     """(c) the regressor engine through the sweep API."""
-    from exopin.sweep import evaluate
+    from exopin.analysis.sweep import evaluate
 
     t0 = time.perf_counter()
     res = evaluate(designs, w, samples=n, engine="regressor", progress=False)
@@ -198,15 +198,15 @@ def run_regressor(designs, w, n, budget):
 
 def run_regressor_threads(designs, w, n, budget):
     """(c) with the engine's blocks spread over the CPUs (engine.METRIC_THREADS = None; default 1)."""
-    import exopin.engine
+    import exopin.dynamics.inverse.regressor
 
-    exopin.engine.METRIC_THREADS = None
+    exopin.dynamics.inverse.regressor.METRIC_THREADS = None
     return run_regressor(designs, w, n, budget)
 
 
 def run_design_map(designs, w, n, budget, kx=50, ky=50):
-    """exopin.designmap.design_map end to end (designs built inside, tidy table out)."""
-    from exopin.designmap import design_map
+    """exopin.analysis.designmap.design_map end to end (designs built inside, tidy table out)."""
+    from exopin.analysis.designmap import design_map
 
     xs, ys = map_axes(kx, ky)
     t0 = time.perf_counter()
@@ -217,7 +217,7 @@ def run_design_map(designs, w, n, budget, kx=50, ky=50):
 
 def _stats_block(t, s1, ww, n, ideal_p2p, out, ds, ws):
     """The engine's reductions on a (d, w, nv, n) torque block (the same function)."""
-    from exopin.engine import reduce_block
+    from exopin.dynamics.inverse.regressor import reduce_block
 
     reduce_block(t, s1, ww, ideal_p2p, out, ds, ws)
 
@@ -231,8 +231,8 @@ def run_closed_form(designs, w, n, budget):
     F = tau_c sgn(qd) + b qd. The ideal (eq. 14) drops Je and F; it is evaluated once per
     distinct (m1, m2, l1, l2, g), as the engine does.
     """
-    from exopin.metrics import METRICS
-    from exopin.trajectory import PaperSwing
+    from exopin.analysis.metrics import METRICS
+    from exopin.dynamics.inverse.trajectory import PaperSwing
 
     t0 = time.perf_counter()
     ph = PaperSwing().phase_samples(n, "analytic")
@@ -343,7 +343,7 @@ def worker(args) -> None:
     t_import = time.perf_counter()
     import pinocchio  # noqa: F401
 
-    import exopin.sweep  # noqa: F401
+    import exopin.analysis.sweep  # noqa: F401
 
     if args.worker == "reproduce_compute":
         base = rss_mib()

@@ -1,7 +1,9 @@
 """Exception hierarchy of exopin.
 
-Every error that a user can cause by bad input is an :class:`ExopinError`;
-the CLI prints its message as one line and exits with status 1.
+The whole hierarchy lives here. Every error that a user can cause by bad input
+is an :class:`ExopinError` (and a ``ValueError``/``OSError`` where that fits, so
+``except ValueError`` still works); the CLI prints its message as one line and
+exits with status 1.
 """
 
 from __future__ import annotations
@@ -37,6 +39,22 @@ class CatalogError(ExopinError, ValueError):
 
 class IdentificationError(ExopinError):
     """A log cannot identify the requested parameters."""
+
+
+class ParameterError(ExopinError, ValueError):
+    """A function argument is of the wrong type or outside its accepted range."""
+
+
+class SimulationError(ExopinError, ValueError):
+    """A free-swing parameter is out of range, or the integration failed."""
+
+
+class ValidationError(ExopinError):
+    """A cross-engine check cannot run (engine missing, model unsuitable)."""
+
+
+class ViewerError(ExopinError):
+    """The viewer cannot start, or its server does not answer."""
 
 
 class ExopinWarning(UserWarning):

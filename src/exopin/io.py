@@ -16,7 +16,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .exceptions import OutputError, URDFError
+from exopin.exceptions import OutputError, URDFError
 
 if TYPE_CHECKING:
     import pandas as pd

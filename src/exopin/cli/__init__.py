@@ -16,7 +16,7 @@ import re
 import sys
 import warnings
 
-from ..exceptions import ExopinError, ExopinWarning
+from exopin.exceptions import ExopinError, ExopinWarning
 
 COMMANDS = ("urdf", "variants", "swing", "sweep", "reproduce", "view", "map", "validate",
             "freeswing", "select", "identify")
@@ -113,8 +113,8 @@ class Common:
     @classmethod
     def design_from_args(cls, args: argparse.Namespace):
         """The LegDesign the design options describe."""
-        from ..design import EXOROBOWALKER
-        from ..variants import apply_params
+        from exopin.leg.design import EXOROBOWALKER
+        from exopin.leg.variants import apply_params
 
         d = apply_params(EXOROBOWALKER, cls.design_params(args))
         name = getattr(args, "name", None)
@@ -123,8 +123,8 @@ class Common:
     @classmethod
     def leg_from_args(cls, args: argparse.Namespace, attr: str = "urdf"):
         """A LegModel from the URDF positional, or from the design options."""
-        from ..exceptions import DesignError
-        from ..model import load_model
+        from exopin.exceptions import DesignError
+        from exopin.leg.model import load_model
 
         path = getattr(args, attr, None)
         if path is not None:
@@ -136,7 +136,7 @@ class Common:
     @staticmethod
     def add_trajectory_options(p: argparse.ArgumentParser) -> None:
         """Samples, derivative rule and the swing's phase/form."""
-        g = p.add_argument_group("trajectory (default: the paper's swing, physics.md)")
+        g = p.add_argument_group("trajectory (default: the paper's swing, docs/conventions.md)")
         g.add_argument("--samples", type=number(integer=True), default=256, help="samples per period n (256)")
         g.add_argument("--derivative", choices=("analytic", "backward"), default="analytic",
                        help="analytic derivatives or the paper's backward differences (eqs. 19-20)")
@@ -157,8 +157,8 @@ class Common:
     @staticmethod
     def samples_from_args(args: argparse.Namespace):
         """The joint states of one period that :meth:`add_swing_options` describe."""
-        from ..exceptions import TrajectoryError
-        from ..trajectory import SampledTrajectory, check_omega
+        from exopin.exceptions import TrajectoryError
+        from exopin.dynamics.trajectory import SampledTrajectory, check_omega
 
         if args.trajectory:
             traj = SampledTrajectory.from_csv(args.trajectory, rule=args.rule)
@@ -170,7 +170,7 @@ class Common:
     @staticmethod
     def trajectory_from_args(args: argparse.Namespace):
         """The trajectory the options describe."""
-        from ..trajectory import PaperSwing
+        from exopin.dynamics.trajectory import PaperSwing
 
         return PaperSwing(hip_phase_deg=args.hip_phase_deg, knee_form=args.knee_form)
 

@@ -87,16 +87,12 @@ def run(args) -> int:
     import sys
     from pathlib import Path
 
-    from ..freeswing import (
-        free_swing,
-        linear_modes,
-        measure_modes,
-        plot_swing,
-        plot_transparency_map,
-        transparency_map,
-    )
-    from ..io import atomic_write, check_output_path, table_bytes, write_table
-    from . import Common
+    from exopin.dynamics.forward import free_swing
+    from exopin.dynamics.linear import linear_modes
+    from exopin.analysis.modes import measure_modes, transparency_map
+    from exopin.plots.freeswing import plot_swing, plot_transparency_map
+    from exopin.io import atomic_write, check_output_path, table_bytes, write_table
+    from exopin.cli import Common
 
     png = None
     if not args.no_png:
@@ -120,8 +116,8 @@ def run(args) -> int:
         write_table(df, args.output)
         sys.stdout.write(_summary(sw, lin, meas))
     if args.html is not None:
-        from ..freeswing import animation_frames
-        from ..viz import LegSwing, write_swing_html
+        from exopin.dynamics.forward import animation_frames
+        from exopin.viewer.scene import LegSwing, write_swing_html
 
         t, q = animation_frames(sw)
         write_swing_html(args.html, LegSwing(leg, t, q, label=f"{leg.name}: free swing"))

@@ -6,7 +6,7 @@ import argparse
 
 
 def _fix(text: str) -> tuple[str, float]:
-    from ..identify import PARAMETERS
+    from exopin.actuators.identify import PARAMETERS
 
     name, sep, value = text.partition("=")
     name = name.strip()
@@ -20,7 +20,7 @@ def _fix(text: str) -> tuple[str, float]:
 
 
 def add_parser(sub, common):
-    from ..identify import DERIVATIVE_RULES
+    from exopin.actuators.identify import DERIVATIVE_RULES
 
     p = sub.add_parser(
         "identify", help="fit masses, Je and friction to a log; write the identified URDF",
@@ -49,11 +49,11 @@ def add_parser(sub, common):
 
 
 def run(args) -> int:
-    from ..design import EXOROBOWALKER
-    from ..exceptions import IdentificationError
-    from ..identify import identify
-    from ..io import check_output_path, write_table
-    from ..model import load_model
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.exceptions import IdentificationError
+    from exopin.actuators.identify import identify
+    from exopin.io import check_output_path, write_table
+    from exopin.leg.model import load_model
 
     for path, what in ((args.output, "output"), (args.table, "table")):
         if path is not None:

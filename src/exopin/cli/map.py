@@ -23,10 +23,10 @@ def parse_axis(text: str, *, label: str = "x"):
 
     import numpy as np
 
-    from ..designmap import AXIS_PARAMETERS, MAX_AXIS_VALUES, check_axis
-    from ..exceptions import DesignError
-    from ..variants import PARAMETERS
-    from . import number
+    from exopin.analysis.designmap import AXIS_PARAMETERS, MAX_AXIS_VALUES, check_axis
+    from exopin.exceptions import DesignError
+    from exopin.leg.variants import PARAMETERS
+    from exopin.cli import number
 
     m = _AXIS_SPEC.match(text or "")
     if not m:
@@ -76,7 +76,7 @@ def parse_axis(text: str, *, label: str = "x"):
 def _omega_list(text: str):
     import argparse
 
-    from . import number
+    from exopin.cli import number
 
     try:
         return [number("rad/s")(s) for s in text.split(",")]
@@ -85,8 +85,8 @@ def _omega_list(text: str):
 
 
 def add_parser(sub, common):
-    from ..metrics import METRICS
-    from ..sweep import ENGINES
+    from exopin.analysis.metrics import METRICS
+    from exopin.analysis.sweep import ENGINES
 
     p = sub.add_parser("map", help="design map: a metric over two design parameters and omega",
                        description="Evaluate one metric for every design of a grid of two design parameters "
@@ -121,14 +121,14 @@ def add_parser(sub, common):
 def run(args) -> int:
     import sys
 
-    from ..design import EXOROBOWALKER
-    from ..designmap import design_map, optimum_table, plot_design_map
-    from ..exceptions import OutputError
-    from ..io import check_output_path, table_bytes, write_table
-    from ..sweep import omega_grid
-    from ..trajectory import check_samples
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.analysis.designmap import design_map, optimum_table, plot_design_map
+    from exopin.exceptions import OutputError
+    from exopin.io import check_output_path, table_bytes, write_table
+    from exopin.analysis.sweep import omega_grid
+    from exopin.dynamics.trajectory import check_samples
 
-    from . import Common
+    from exopin.cli import Common
 
     px, xs = parse_axis(args.x, label="x")
     py, ys = parse_axis(args.y, label="y")

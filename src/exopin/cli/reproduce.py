@@ -24,12 +24,12 @@ def add_parser(sub, common):
 
 
 def run(args) -> int:
-    from ..io import check_output_dir
-    from ..paper import StudyConfig, reproduce
-    from ..sweep import omega_grid
-    from ..trajectory import check_samples
+    from exopin.io import check_output_dir
+    from exopin.paper import StudyConfig, reproduce
+    from exopin.analysis.sweep import omega_grid
+    from exopin.dynamics.trajectory import check_samples
 
-    from . import Common
+    from exopin.cli import Common
 
     check_output_dir(args.output, create=False)
     cfg = StudyConfig(base=Common.design_from_args(args), trajectory=Common.trajectory_from_args(args),

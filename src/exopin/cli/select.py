@@ -4,7 +4,7 @@ from __future__ import annotations
 
 
 def add_parser(sub, common):
-    from ..selection import AGGREGATES, DEFAULT_N_OMEGA, JOINT_CHOICES, OBJECTIVES
+    from exopin.actuators.selection import AGGREGATES, DEFAULT_N_OMEGA, JOINT_CHOICES, OBJECTIVES
 
     p = sub.add_parser(
         "select", help="rank catalog motor x gear x ratio combinations over a frequency band",
@@ -45,12 +45,12 @@ def add_parser(sub, common):
 def run(args) -> int:
     from pathlib import Path
 
-    from ..catalog import load_catalog
-    from ..design import EXOROBOWALKER
-    from ..exceptions import DesignError
-    from ..io import check_output_path
-    from ..selection import Layout, parse_band, select
-    from . import Common
+    from exopin.actuators.catalog import load_catalog
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.exceptions import DesignError
+    from exopin.io import check_output_path
+    from exopin.actuators.selection import Layout, parse_band, select
+    from exopin.cli import Common
 
     cat = load_catalog(args.catalog)
     if args.list:

@@ -24,11 +24,11 @@ def add_parser(sub, common):
 def run(args) -> int:
     import sys
 
-    from ..exceptions import DesignError
-    from ..io import check_output_path, table_bytes, write_table
-    from ..sweep import omega_grid, sweep
+    from exopin.exceptions import DesignError
+    from exopin.io import check_output_path, table_bytes, write_table
+    from exopin.analysis.sweep import omega_grid, sweep
 
-    from . import Common
+    from exopin.cli import Common
 
     if args.output is not None:
         check_output_path(args.output)

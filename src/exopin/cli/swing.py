@@ -17,10 +17,10 @@ def add_parser(sub, common):
 def run(args) -> int:
     import sys
 
-    from ..io import check_output_path, table_bytes, write_table
-    from ..sweep import swing_frame
+    from exopin.io import check_output_path, table_bytes, write_table
+    from exopin.analysis.sweep import swing_frame
 
-    from . import Common
+    from exopin.cli import Common
 
     if args.output is not None:
         check_output_path(args.output)

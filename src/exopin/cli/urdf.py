@@ -15,8 +15,8 @@ def add_parser(sub, common):
 
 
 def run(args) -> int:
-    from ..io import check_output_path
-    from ..urdf import render_urdf, write_urdf
+    from exopin.io import check_output_path
+    from exopin.leg.urdf import render_urdf, write_urdf
 
     design = common_design(args)
     if args.output is not None:
@@ -28,6 +28,6 @@ def run(args) -> int:
 
 
 def common_design(args):
-    from . import Common
+    from exopin.cli import Common
 
     return Common.design_from_args(args)

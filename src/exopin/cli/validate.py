@@ -38,8 +38,8 @@ def run(args) -> int:
 
     import pandas as pd
 
-    from ..io import atomic_write, check_output_path, write_table
-    from ..validate import (
+    from exopin.io import atomic_write, check_output_path, write_table
+    from exopin.crosscheck.mujoco import (
         DEFAULT_OMEGAS,
         ValidationError,
         compare_swing,
@@ -47,7 +47,7 @@ def run(args) -> int:
         reference_leg,
         report,
     )
-    from . import Common
+    from exopin.cli import Common
 
     for path in (args.output, args.report):
         if path is not None:

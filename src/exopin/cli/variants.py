@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from . import number
+from exopin.cli import number
 
 
 def _values(unit: str):
@@ -48,8 +48,8 @@ def add_parser(sub, common):
 
 
 def run(args) -> int:
-    from ..exceptions import DesignError
-    from ..variants import parse_grid, read_grid_toml, write_variants
+    from exopin.exceptions import DesignError
+    from exopin.leg.variants import parse_grid, read_grid_toml, write_variants
 
     spec = {k: getattr(args, k) for k in GRID_OPTIONS if getattr(args, k) is not None}
     grid = read_grid_toml(args.grid) if args.grid else {}

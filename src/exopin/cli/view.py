@@ -45,8 +45,8 @@ def add_parser(sub, common):
 def _check_options(args) -> None:
     import math
 
-    from ..exceptions import DesignError, OutputError
-    from ..io import check_output_path
+    from exopin.exceptions import DesignError, OutputError
+    from exopin.io import check_output_path
 
     if args.serve and args.output is not None:
         raise OutputError("output: give either -o PAGE.html or --serve, not both")
@@ -65,18 +65,18 @@ def _check_options(args) -> None:
 
 
 def _samples(args):
-    from . import Common
+    from exopin.cli import Common
 
     return Common.samples_from_args(args)
 
 
 def swings_from_args(args):
-    """The :class:`~exopin.viz.LegSwing` of each design the options name."""
-    from ..dynamics import inverse_dynamics
-    from ..model import load_model
-    from ..viz import LegSwing
+    """The :class:`~exopin.viewer.scene.LegSwing` of each design the options name."""
+    from exopin.dynamics.inverse import inverse_dynamics
+    from exopin.leg.model import load_model
+    from exopin.viewer.scene import LegSwing
 
-    from . import Common
+    from exopin.cli import Common
 
     legs = [Common.leg_from_args(args)] + [load_model(path) for path in args.compare]
     samples = _samples(args)
@@ -96,7 +96,7 @@ def run(args) -> int:
     import sys
     import threading
 
-    from .. import viz
+    from exopin.viewer import scene as viz
 
     _check_options(args)
     swings = swings_from_args(args)

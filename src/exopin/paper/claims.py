@@ -4,7 +4,7 @@ Every row of :func:`claims_table` is computed by code from the
 :class:`~exopin.paper.study.FigureData` of the figures: the paper's value
 (from its text), ours, and whether the claim holds under a stated
 tolerance. The four Fig. 10 maxima were used to fit the two masses of the
-standard design (physics.md); the table marks them ``fitted``, the others
+standard design (docs/conventions.md); the table marks them ``fitted``, the others
 are the real test of the reproduction.
 """
 
@@ -16,11 +16,11 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..design import LegDesign
-from ..metrics import natural_frequencies
-from ..engine import kinematic_model
-from ..model import load_model
-from .study import FigureData, StudyConfig
+from exopin.leg.design import LegDesign
+from exopin.analysis.metrics import natural_frequencies
+from exopin.dynamics.regressor import kinematic_model
+from exopin.leg.model import load_model
+from exopin.paper.study import FigureData, StudyConfig
 
 RANGE_TOLERANCE = 0.2
 """A frequency range holds if each end is within 20% of the paper's."""

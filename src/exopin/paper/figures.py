@@ -9,7 +9,7 @@ The magnitude torque of every figure divides by the *base* design's ideal
 pendulum (Je = 0, no friction, standard masses and lengths): with each case's
 own ideal pendulum as reference, Fig. 6 and the length curves of Fig. 7 would
 be identically 0 dB, and Fig. 8 would show lighter actuators with the larger
-magnitude torque, contrary to the paper's text. See physics.md and the report.
+magnitude torque, contrary to the paper's text. See docs/conventions.md and the report.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..design import EXOROBOWALKER, LegDesign
+from exopin.leg.design import EXOROBOWALKER, LegDesign
 
 # MATLAB's default colour order, which the paper's figures use
 BLUE, RED, YELLOW, PURPLE, GREEN, CYAN, DARKRED = (

@@ -8,8 +8,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
-from .figures import FigureSpec
-from .study import FigureData, StudyConfig
+from exopin.paper.figures import FigureSpec
+from exopin.paper.study import FigureData, StudyConfig
 
 LABELS = {
     "magnitude_db": "Magnitude torque [dB]",

@@ -20,15 +20,15 @@ import matplotlib.pyplot as plt
 import pandas as pd
 from tqdm.auto import tqdm
 
-from ..design import EXOROBOWALKER, LegDesign
-from ..io import atomic_write, check_output_dir, remove_stale_temps, table_bytes
-from ..trajectory import PaperSwing
-from ..urdf import render_urdf
-from . import report as rp
-from .claims import claims_table, fig8_claims, fig10_claims
-from .figures import all_figures, fig8, fig10
-from .plot import draw, figure_bytes
-from .study import FigureData, StudyConfig, compute_figure, frequencies_table, study_markers
+from exopin.leg.design import EXOROBOWALKER, LegDesign
+from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_bytes
+from exopin.dynamics.trajectory import PaperSwing
+from exopin.leg.urdf import render_urdf
+from exopin.paper import report as rp
+from exopin.paper.claims import claims_table, fig8_claims, fig10_claims
+from exopin.paper.figures import all_figures, fig8, fig10
+from exopin.paper.plot import draw, figure_bytes
+from exopin.paper.study import FigureData, StudyConfig, compute_figure, frequencies_table, study_markers
 
 MANIFEST = ".exopin-manifest.json"
 SENSITIVITY_MASSES = (0.5, 1.0, 1.5, 2.0)
@@ -156,7 +156,7 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
 
     title, blocks = report_blocks(cfg, figures, tables)
     if freeswing:
-        from ..freeswing import freeswing_report_section
+        from exopin.paper.freeswing import freeswing_report_section
 
         section = freeswing_report_section(base=cfg.base, transparency=False)
         _write_if_changed(folder / "freeswing.png", figure_bytes(section.figure, "png"))
@@ -192,7 +192,7 @@ def report_blocks(cfg: StudyConfig, figures: dict[int, FigureData], tables: dict
                   "0 dB everywhere and Fig. 8 would rank the masses the other way round, contrary to the text."),
         B("heading", "Claims of Section III"),
         B("text", f"{n_hold} of {len(claims)} claims hold. 'fitted' marks the four Fig. 10 maxima used to fit "
-                  "the two masses (physics.md); the other rows test the reproduction."),
+                  "the two masses (docs/conventions.md); the other rows test the reproduction."),
         B("table", claims[["figure", "claim", "paper", "ours", "holds"]].assign(
             used_in_fit=claims["fitted"].map({True: "fitted", False: ""}))),
         B("heading", "Frequencies"),

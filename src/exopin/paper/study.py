@@ -12,14 +12,14 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from ..design import EXOROBOWALKER, LegDesign
-from ..exceptions import TrajectoryError
-from ..metrics import METRICS, POWER_STATISTICS, TORQUE_STATISTICS
-from ..model import load_model
-from ..metrics import natural_frequencies
-from ..sweep import SweepResult, evaluate, frequency_markers, minimum_frequency, omega_grid
-from ..trajectory import DEFAULT_SAMPLES, PaperSwing
-from .figures import FigureSpec
+from exopin.leg.design import EXOROBOWALKER, LegDesign
+from exopin.exceptions import TrajectoryError
+from exopin.analysis.metrics import METRICS, POWER_STATISTICS, TORQUE_STATISTICS
+from exopin.leg.model import load_model
+from exopin.analysis.metrics import natural_frequencies
+from exopin.analysis.sweep import SweepResult, evaluate, frequency_markers, minimum_frequency, omega_grid
+from exopin.dynamics.trajectory import DEFAULT_SAMPLES, PaperSwing
+from exopin.paper.figures import FigureSpec
 
 FIG7_GRID = (0.1, 10.0, 200)
 """Log-spaced grid on which Fig. 7's minima are bracketed before refinement."""
@@ -30,8 +30,8 @@ class StudyConfig:
     """The assumptions of a reproduction (each one a parameter).
 
     Attributes:
-        base: the standard design the figures vary (masses are an assumption: physics.md).
-        trajectory: the swing (default: physics.md's, hip phase 180 deg, knee cosine form).
+        base: the standard design the figures vary (masses are an assumption: docs/conventions.md).
+        trajectory: the swing (default: docs/conventions.md's, hip phase 180 deg, knee cosine form).
         samples: samples per period n.
         omegas: the frequency grid [rad/s] of the curves.
         derivative: ``"analytic"`` or ``"backward"`` (eqs. 19-20).
@@ -62,7 +62,7 @@ class StudyConfig:
         return {"db": "magnitude_db", "torque": self.torque_metric, "power": self.power_metric}[quantity]
 
     def sweep_kwargs(self) -> dict:
-        """Keyword arguments of :func:`exopin.sweep.evaluate` for this configuration."""
+        """Keyword arguments of :func:`exopin.analysis.sweep.evaluate` for this configuration."""
         return {"trajectory": self.trajectory, "samples": self.samples, "derivative": self.derivative,
                 "engine": self.engine, "db_reference": self.base, "progress": False}
 
@@ -74,7 +74,7 @@ class StudyConfig:
                                f"m_ankle = {b.m2:g} kg, N = {b.hip.ratio:g} (hip), {b.knee.ratio:g} (knee), "
                                f"Je = {b.je[0]:.5g} / {b.je[1]:.5g} kg m^2 (eq. 1)",
             "masses": "m_knee and m_ankle are not stated in the paper; the defaults were fitted to its four "
-                      "Fig. 10 maxima (physics.md); see the mass sensitivity table",
+                      "Fig. 10 maxima (docs/conventions.md); see the mass sensitivity table",
             "trajectory": getattr(self.trajectory, "label", str(self.trajectory)),
             "samples per period": f"{self.samples} (t_k = k T/n, end point excluded)",
             "derivative rule": self.derivative + (" (exact)" if self.derivative == "analytic"

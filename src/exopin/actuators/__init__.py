@@ -1,0 +1,1 @@
+"""Actuators: the catalog, selection against a frequency band, and identification from logs."""

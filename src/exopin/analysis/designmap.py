@@ -1,0 +1,395 @@
+r"""Design maps: a metric over a grid of two design parameters and the frequency.
+
+:func:`design_map` evaluates one metric of :data:`~exopin.analysis.metrics.METRICS`
+(e.g. ``power_mean_abs``, ``torque_peak``) for every design of a grid
+``param_x x param_y`` (parameters named as in :data:`exopin.leg.variants.PARAMETERS`,
+applied to a base design by :func:`exopin.leg.variants.apply_params`) at every
+frequency, and marks, per frequency and joint, the design where the metric is
+smallest (the optimum). The result is a tidy table; :func:`plot_design_map`
+draws it as heat maps with the optimum marked.
+
+Speed: designs that share their kinematics (equal link lengths and gravity,
+e.g. a map of gear ratios x mass scales) share one regressor basis of
+:mod:`exopin.dynamics.regressor`, and all of them, at every frequency, cost one tensor
+product evaluated in cache-sized blocks (:func:`exopin.analysis.sweep.evaluate`). Only
+the requested metric is kept, (designs x frequencies x joints) numbers, so
+memory stays bounded by :data:`MAX_CELLS`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import itertools
+import warnings
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from exopin.leg.design import EXOROBOWALKER, LegDesign
+from exopin.exceptions import DesignError, ExopinWarning, OutputError, TrajectoryError
+from exopin.analysis.metrics import METRICS
+from exopin.dynamics.trajectory import DEFAULT_SAMPLES
+from exopin.leg.variants import PARAMETERS, apply_params
+
+AXIS_PARAMETERS = tuple(k for k, unit in PARAMETERS.items() if unit != "bool")
+"""Parameters a map axis may vary (every numeric variant parameter)."""
+MAX_AXIS_VALUES = 1000
+"""Most values along one axis."""
+MAX_CELLS = 2_000_000
+"""Most (designs x frequencies) cells of one map: its table has twice as many rows (two joints)."""
+DESIGN_BLOCK = 4096
+"""Designs evaluated per call of :func:`exopin.analysis.sweep.evaluate` (bounds the other metrics' memory)."""
+BEST = ("min", "max")
+PLOT_FORMATS = ("png", "svg")
+LABELS = {
+    "magnitude_db": "magnitude torque [dB]",
+    "torque_rms": "joint torque, RMS [N m]",
+    "torque_peak": "joint torque, peak |tau| [N m]",
+    "torque_p2p": "joint torque, peak-to-peak [N m]",
+    "power_rms": "mechanical power, RMS [W]",
+    "power_peak": "mechanical power, peak |P| [W]",
+    "power_mean_abs": "mechanical power, mean |P| [W]",
+    "power_mean": "mechanical power, mean P [W]",
+}
+SAVE_METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
+"""Fixed metadata: the same map gives the same bytes."""
+
+
+def check_axis(param: str, values, *, label: str = "x") -> tuple[str, np.ndarray]:
+    """Validate one axis: a known numeric parameter and 1 ... :data:`MAX_AXIS_VALUES` finite numbers.
+
+    The values' ranges are checked when the designs are built (the message then
+    names the parameter and its accepted range).
+
+    Raises:
+        DesignError: naming the axis and what is accepted.
+    """
+    if param not in AXIS_PARAMETERS:
+        raise DesignError(f"{label}: parameter must be one of {', '.join(AXIS_PARAMETERS)}, got {param!r}")
+    try:
+        arr = np.asarray(values, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise DesignError(f"{param}: values must be numbers, got {values!r}") from None
+    if not 1 <= arr.size <= MAX_AXIS_VALUES:
+        raise DesignError(f"{param}: needs 1 to {MAX_AXIS_VALUES} values, got {arr.size}")
+    if not np.all(np.isfinite(arr)):
+        raise DesignError(f"{param}: values must be finite numbers, got {values!r}")
+    if len(np.unique(arr)) != arr.size:
+        raise DesignError(f"{param}: values must be distinct")
+    return param, arr
+
+
+def _check_metric(metric: str) -> str:
+    if metric not in METRICS:
+        raise TrajectoryError(f"metric: must be one of {', '.join(METRICS)}, got {metric!r}")
+    return metric
+
+
+def _check_fixed(fixed: Mapping[str, Any] | None, *axes: str) -> dict[str, Any]:
+    fixed = {k: v for k, v in (fixed or {}).items() if v is not None}
+    for p in axes:
+        if p in fixed:
+            raise DesignError(f"{p}: is a map axis; do not also give it as a fixed design parameter")
+    return fixed
+
+
+def _iter_designs(base: LegDesign, param_x: str, xs, param_y: str, ys, fixed: dict[str, Any]):
+    for i, x in enumerate(xs):
+        for j, y in enumerate(ys):
+            yield apply_params(base, {**fixed, param_x: float(x), param_y: float(y)}).renamed(f"map_{i}_{j}")
+
+
+@contextlib.contextmanager
+def _one_warning():
+    """Collect the ExopinWarnings of a block (one per design and joint) and report the first once."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ExopinWarning)
+        yield
+    msgs = list(dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, ExopinWarning)))
+    if msgs:
+        more = f" ({len(msgs)} distinct warnings, this is the first)" if len(msgs) > 1 else ""
+        warnings.warn(f"design map: {msgs[0]}{more}", ExopinWarning, stacklevel=4)
+    for w in caught:
+        if not issubclass(w.category, ExopinWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+
+
+def build_designs(base: LegDesign, param_x: str, xs: np.ndarray, param_y: str, ys: np.ndarray,
+                  fixed: Mapping[str, Any] | None = None) -> list[LegDesign]:
+    """The grid's designs, x-major (``designs[i * len(ys) + j]`` has ``xs[i]``, ``ys[j]``).
+
+    ``fixed`` parameters are applied together with the two axes (one
+    :func:`~exopin.leg.variants.apply_params` call per design, so its fixed order
+    holds). Warnings (e.g. gear ratios outside the paper's range) are collected
+    and reported once.
+
+    Raises:
+        DesignError: for an axis that is also fixed, or a value out of range.
+    """
+    fixed = _check_fixed(fixed, param_x, param_y)
+    with _one_warning():
+        return list(_iter_designs(base, param_x, xs, param_y, ys, fixed))
+
+
+def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metric: str = "power_mean_abs",
+               *, base: LegDesign = EXOROBOWALKER, fixed: Mapping[str, Any] | None = None, best: str = "min",
+               trajectory=None, samples: int = DEFAULT_SAMPLES, derivative: str = "analytic",
+               engine: str = "regressor", db_reference=None, progress: bool | None = None) -> pd.DataFrame:
+    """One metric over a grid of two design parameters and the frequency.
+
+    Args:
+        param_x, values_x: first axis, a parameter of :data:`AXIS_PARAMETERS` and its values.
+        param_y, values_y: second axis.
+        omegas: frequencies [rad/s] (default: :data:`exopin.analysis.sweep.DEFAULT_OMEGA`).
+        metric: one of :data:`~exopin.analysis.metrics.METRICS`.
+        base: the design the parameters are applied to (default: the standard ExoRoboWalker).
+        fixed: further parameters applied to every design (e.g. ``{"friction": False}``).
+        best: ``"min"`` (default: the lowest torque / power is best) or ``"max"``.
+        trajectory, samples, derivative, engine, db_reference, progress: as in
+            :func:`exopin.analysis.sweep.evaluate`.
+
+    Returns:
+        A tidy table, one row per ``x, y, omega, joint`` (x-major, then y, omega,
+        joint), columns ``<param_x>, <param_y>, omega, joint, <metric>, optimum``;
+        ``optimum`` is True on the best design of each ``omega, joint``. The
+        table's ``attrs`` record ``x``, ``y``, ``metric``, ``best`` and ``base``.
+        :func:`optimum_table` extracts the optima.
+
+    Raises:
+        DesignError, TrajectoryError: naming the parameter and its accepted range.
+    """
+    from exopin.analysis.sweep import evaluate, omega_grid
+    from exopin.dynamics.trajectory import check_omega
+
+    param_x, xs = check_axis(param_x, values_x, label="x")
+    param_y, ys = check_axis(param_y, values_y, label="y")
+    if param_x == param_y:
+        raise DesignError(f"y: must differ from the x parameter ({param_x})")
+    metric = _check_metric(metric)
+    if best not in BEST:
+        raise TrajectoryError(f"best: must be one of {', '.join(BEST)}, got {best!r}")
+    if not isinstance(base, LegDesign):
+        raise DesignError(f"base: must be a LegDesign, got {type(base).__name__}")
+    if omegas is None:
+        from exopin.analysis.sweep import DEFAULT_OMEGA
+
+        w = omega_grid(*DEFAULT_OMEGA)
+    else:
+        w = np.asarray([check_omega(x) for x in np.atleast_1d(np.asarray(omegas, dtype=float))], dtype=float)
+    if w.size == 0:
+        raise TrajectoryError("omegas: give at least one frequency")
+    nx, ny, W = len(xs), len(ys), len(w)
+    if nx * ny * W > MAX_CELLS:
+        raise DesignError(f"map size: designs x frequencies must be at most {MAX_CELLS}, got "
+                          f"{nx} x {ny} x {W} = {nx * ny * W}; use fewer values or frequencies")
+    fixed = _check_fixed(fixed, param_x, param_y)
+    kw = dict(trajectory=trajectory, samples=samples, derivative=derivative, engine=engine,
+              progress=progress)
+    if db_reference is not None:
+        kw["db_reference"] = db_reference
+    values = None
+    joints: tuple[str, ...] = ()
+    with _one_warning():
+        # the grid's corners first: a value out of range fails before any computation
+        corners = [(x, y) for x in {xs.min(), xs.max()} for y in {ys.min(), ys.max()}]
+        for x, y in corners:
+            apply_params(base, {**fixed, param_x: float(x), param_y: float(y)})
+        # designs are built block by block (a million LegDesign objects would not fit)
+        designs = _iter_designs(base, param_x, xs, param_y, ys, fixed)
+        for start in range(0, nx * ny, DESIGN_BLOCK):
+            block = list(itertools.islice(designs, DESIGN_BLOCK))
+            res = evaluate(block, w, **kw)
+            if values is None:
+                joints = res.joints
+                values = np.empty((nx * ny, W, len(joints)))
+            values[start:start + len(block)] = res.values[metric]
+    assert values is not None
+    J = len(joints)
+    grid = values.reshape(nx * ny, W, J)
+    score = np.where(np.isnan(grid), np.inf if best == "min" else -np.inf, grid)
+    idx = np.argmin(score, axis=0) if best == "min" else np.argmax(score, axis=0)  # (W, J)
+    optimum = np.zeros((nx * ny, W, J), dtype=bool)
+    optimum[idx, np.arange(W)[:, None], np.arange(J)[None, :]] = True
+    rows_per_design = W * J
+    df = pd.DataFrame({
+        param_x: np.repeat(xs, ny * rows_per_design),
+        param_y: np.tile(np.repeat(ys, rows_per_design), nx),
+        "omega": np.tile(np.repeat(w, J), nx * ny),
+        "joint": pd.Categorical(np.tile(np.array(joints, dtype=object), nx * ny * W), categories=list(joints)),
+        metric: grid.reshape(-1),
+        "optimum": optimum.reshape(-1),
+    })
+    df.attrs.update({"x": param_x, "y": param_y, "metric": metric, "best": best, "base": base.name})
+    return df
+
+
+def _meta(df: pd.DataFrame, x: str | None, y: str | None, metric: str | None) -> tuple[str, str, str]:
+    a = df.attrs
+    x, y, metric = x or a.get("x"), y or a.get("y"), metric or a.get("metric")
+    if not (x and y and metric):  # a table read back from CSV: the columns are x, y, omega, joint, metric, optimum
+        cols = [c for c in df.columns if c not in ("omega", "joint", "optimum")]
+        if len(cols) != 3:
+            raise DesignError("design map: cannot tell its x, y and metric columns; give them explicitly")
+        x, y, metric = x or cols[0], y or cols[1], metric or cols[2]
+    for c in (x, y, metric, "omega", "joint"):
+        if c not in df.columns:
+            raise DesignError(f"design map: the table has no column {c!r}")
+    return x, y, metric
+
+
+def optimum_table(df: pd.DataFrame, *, x: str | None = None, y: str | None = None,
+                  metric: str | None = None) -> pd.DataFrame:
+    """The optimum per frequency and joint: columns ``omega, joint, <x>, <y>, <metric>``."""
+    x, y, metric = _meta(df, x, y, metric)
+    if "optimum" in df.columns:
+        opt = df[df["optimum"].astype(bool)]
+    else:
+        best = df.attrs.get("best", "min")
+        g = df.groupby(["omega", "joint"], observed=True, sort=False)[metric]
+        opt = df.loc[g.idxmin() if best == "min" else g.idxmax()]
+    out = opt[["omega", "joint", x, y, metric]].sort_values(["joint", "omega"], kind="stable")
+    return out.reset_index(drop=True)
+
+
+def _pick_omegas(w: np.ndarray, show) -> np.ndarray:
+    if show is None:
+        k = min(4, len(w))
+        return w[np.unique(np.round(np.linspace(0, len(w) - 1, k)).astype(int))]
+    req = np.atleast_1d(np.asarray(show, dtype=float))
+    if req.size == 0 or req.size > 12 or not np.all(np.isfinite(req)):
+        raise TrajectoryError("plot omegas: give 1 to 12 finite frequencies")
+    return w[np.unique([int(np.argmin(np.abs(w - r))) for r in req])]  # nearest grid frequencies
+
+
+def _edges(v: np.ndarray, log: bool) -> np.ndarray:
+    if len(v) == 1:
+        return np.array([v[0] * 0.9, v[0] * 1.1]) if log else np.array([v[0] - 0.5, v[0] + 0.5])
+    u = np.log(v) if log else v
+    mid = 0.5 * (u[1:] + u[:-1])
+    e = np.concatenate([[u[0] - (mid[0] - u[0])], mid, [u[-1] + (u[-1] - mid[-1])]])
+    return np.exp(e) if log else e
+
+
+def _is_log(v: np.ndarray) -> bool:
+    """Geometric spacing (and positive): plot on a log axis."""
+    if len(v) < 3 or np.any(v <= 0):
+        return False
+    r = v[1:] / v[:-1]
+    d = np.diff(v)
+    return bool(np.allclose(r, r[0], rtol=1e-6) and not np.allclose(d, d[0], rtol=1e-6))
+
+
+def draw_design_map(df: pd.DataFrame, *, omegas=None, x: str | None = None, y: str | None = None,
+                    metric: str | None = None, title: str | None = None):
+    """A matplotlib figure: per joint (rows), heat maps of the metric over ``x, y`` at a few
+    frequencies (default: up to 4 spread over the grid; ``omegas`` picks the nearest grid
+    frequencies) with the optimum marked, and a last panel with the optimum at *every*
+    frequency (points coloured by omega)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    x, y, metric = _meta(df, x, y, metric)
+    xv, yv, wv_all = (df[c].to_numpy(float) for c in (x, y, "omega"))
+    jv = df["joint"].astype(str).to_numpy()
+    xs, ix = np.unique(xv, return_inverse=True)
+    ys, iy = np.unique(yv, return_inverse=True)
+    w_all, iw = np.unique(wv_all, return_inverse=True)
+    ij, uniq_joints = pd.factorize(jv)  # codes in order of appearance
+    joints = [str(j) for j in uniq_joints]
+    cube = np.full((len(joints), len(w_all), len(ys), len(xs)), np.nan)  # the table as an array
+    cube[ij, iw, iy, ix] = df[metric].to_numpy(float)
+    show = _pick_omegas(w_all, omegas)
+    opt = optimum_table(df, x=x, y=y, metric=metric)
+    opt_joint = opt["joint"].astype(str).to_numpy()
+    lx, ly = _is_log(xs), _is_log(ys)
+    ex, ey = _edges(xs, lx), _edges(ys, ly)
+    label = LABELS.get(metric, metric)
+    ncol = len(show) + 1
+    style = {"svg.hashsalt": "exopin", "figure.dpi": 100, "font.size": 8, "svg.fonttype": "none"}
+    with plt.rc_context(style):
+        fig, axes = plt.subplots(len(joints), ncol, figsize=(3.3 * ncol, 2.9 * len(joints) + 0.5),
+                                 squeeze=False)
+        for r, joint in enumerate(joints):
+            for c, wv in enumerate(show):
+                ax = axes[r, c]
+                Z = cube[r, int(np.searchsorted(w_all, wv))]
+                mesh = ax.pcolormesh(ex, ey, np.ma.masked_invalid(Z), cmap="viridis", shading="flat",
+                                     rasterized=True)
+                cb = fig.colorbar(mesh, ax=ax, pad=0.02)
+                cb.ax.tick_params(labelsize=7)
+                o = opt[(opt_joint == joint) & (opt["omega"].to_numpy(float) == wv)]
+                if len(o):
+                    ax.plot(o[x].to_numpy(float), o[y].to_numpy(float), marker="*", ms=13, color="white",
+                            mec="black", mew=0.8, ls="none", clip_on=False, label="optimum")
+                    ax.set_title(f"{joint}, $\\omega$ = {wv:.3g} rad/s\noptimum {metric} = "
+                                 f"{float(o[metric].iloc[0]):.4g}", fontsize=8)
+                ax.set_xscale("log" if lx else "linear")
+                ax.set_yscale("log" if ly else "linear")
+                ax.set_xlabel(x)
+                ax.set_ylabel(y)
+            ax = axes[r, -1]
+            o = opt[opt_joint == joint]
+            ox, oy, ow = (o[c].to_numpy(float) for c in (x, y, "omega"))
+            ax.plot(ox, oy, color="0.6", lw=0.7, zorder=1)
+            sc = ax.scatter(ox, oy, c=ow, cmap="plasma", s=14, zorder=2, clip_on=False)
+            cb = fig.colorbar(sc, ax=ax, pad=0.02)
+            cb.set_label(r"$\omega$ [rad/s]", fontsize=7)
+            cb.ax.tick_params(labelsize=7)
+            ax.set_xlim(ex[0], ex[-1])
+            ax.set_ylim(ey[0], ey[-1])
+            ax.set_xscale("log" if lx else "linear")
+            ax.set_yscale("log" if ly else "linear")
+            ax.set_xlabel(x)
+            ax.set_ylabel(y)
+            ax.set_title(f"{joint}: optimum at every $\\omega$", fontsize=8)
+        best = df.attrs.get("best", "min")
+        fig.suptitle(title or f"{label} over {x} x {y} ({'lowest' if best == 'min' else 'highest'} "
+                              f"marked with a star)", fontsize=10)
+        fig.tight_layout()
+    return fig
+
+
+def plot_design_map(df: pd.DataFrame, path, *, omegas=None, x: str | None = None, y: str | None = None,
+                    metric: str | None = None, title: str | None = None):
+    """Write :func:`draw_design_map` as PNG or SVG (by the suffix of ``path``), atomically.
+
+    Returns:
+        The path written.
+
+    Raises:
+        OutputError: for another suffix or an unwritable path.
+    """
+    from pathlib import Path
+
+    import matplotlib.pyplot as plt
+
+    from exopin.io import atomic_write, check_output_path
+
+    p = check_output_path(path, param="plot")
+    fmt = p.suffix.lower().lstrip(".")
+    if fmt not in PLOT_FORMATS:
+        raise OutputError(f"plot: must end in .png or .svg, got {str(path)!r}")
+    fig = draw_design_map(df, omegas=omegas, x=x, y=y, metric=metric, title=title)
+    try:
+        buf = io.BytesIO()
+        with plt.rc_context({"svg.hashsalt": "exopin", "svg.fonttype": "none"}):
+            fig.savefig(buf, format=fmt, metadata=SAVE_METADATA[fmt], dpi=110)
+    finally:
+        plt.close(fig)
+    return Path(atomic_write(p, buf.getvalue()))
+
+
+def design_map_frame_summary(df: pd.DataFrame) -> str:
+    """One line: what the map holds."""
+    x, y, metric = _meta(df, None, None, None)
+    return (f"{df[x].nunique()} {x} x {df[y].nunique()} {y} x {df['omega'].nunique()} omega "
+            f"({len(df)} rows, metric {metric})")
+
+
+__all__ = ["AXIS_PARAMETERS", "MAX_CELLS", "build_designs", "check_axis", "design_map", "draw_design_map",
+           "optimum_table", "plot_design_map"]

@@ -1,0 +1,307 @@
+"""Modes measured on simulated free swings, mode tables, breakaway angles and the transparency map."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import partial
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pinocchio as pin
+
+from exopin.exceptions import SimulationError
+from exopin.leg.design import EXOROBOWALKER, LegDesign
+from exopin.leg.model import LegModel, as_leg
+from exopin.checks import check_number
+from exopin.dynamics.forward import FreeSwing, MAX_SPACING_CHANGE, free_swing, release_state
+from exopin.dynamics.linear import LinearModes, modes_from_matrices, linear_modes, linearise
+
+_check = partial(check_number, error=SimulationError)
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+# -- measured modes --------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ModeMeasurement:
+    """What a simulated swing shows of one linearised mode.
+
+    Attributes:
+        mode: 1 or 2.
+        omega_d: damped frequency [rad/s], ``pi / (mean spacing of the extrema)``
+            (nan with fewer than 3 extrema).
+        decrement: logarithmic decrement per period from a least-squares fit of
+            ``ln|Re z_k|`` against ``t_k`` over the extrema (nan with fewer than 3).
+        zeta: ``delta / sqrt(4 pi^2 + delta^2)``.
+        extrema: number of extrema used.
+        amplitude: ``|Re z|`` of the first extremum (modal units).
+        loss_per_cycle: median drop of ``|Re z|`` per period (modal units; a constant drop is
+            the mark of Coulomb friction, a constant ratio that of viscous friction).
+        spacing_spread: standard deviation / mean of the half periods used (0 for a clean
+            linear mode; large when a strongly damped mode is measured at a large amplitude,
+            where the other mode's nonlinear leakage dominates after a few extrema).
+    """
+
+    mode: int
+    omega_d: float
+    decrement: float
+    zeta: float
+    extrema: int
+    amplitude: float
+    loss_per_cycle: float
+    spacing_spread: float = math.nan
+
+    @property
+    def regular(self) -> bool:
+        """Extrema evenly spaced (spread of the half periods below 5%): a clean measurement."""
+        return bool(self.spacing_spread < 0.05)
+
+
+def _extrema(t, x, moving, min_gap):
+    """Times and values of the extrema of ``x`` (sign changes of its central difference)."""
+    xd = np.gradient(x, t)
+    sgn = np.sign(xd)
+    idx = np.nonzero((sgn[:-1] * sgn[1:] < 0) & moving[:-1] & moving[1:])[0]
+    tc = t[idx] - xd[idx] * (t[idx + 1] - t[idx]) / (xd[idx + 1] - xd[idx])
+    # the value at the crossing: the parabola through three samples around it
+    ec = np.empty(len(idx))
+    for m, i in enumerate(idx):
+        i0 = min(max(i - 1, 0), len(t) - 3)
+        c = np.polyfit(t[i0:i0 + 3] - t[i], x[i0:i0 + 3], 2)
+        ec[m] = np.polyval(c, tc[m] - t[i])
+    keep_t, keep_e = [], []
+    i = 0
+    while i < len(tc):  # drop pairs of crossings closer than min_gap (wiggles)
+        if i + 1 < len(tc) and tc[i + 1] - tc[i] < min_gap:
+            i += 2
+            continue
+        keep_t.append(tc[i])
+        keep_e.append(ec[i])
+        i += 1
+    return np.array(keep_t), np.array(keep_e)
+
+
+def measure_modes(swing: FreeSwing, leg: LegModel | LegDesign | str | None = None,
+                  modes: LinearModes | None = None, *, min_relative_amplitude: float = 1e-3
+                  ) -> list[ModeMeasurement]:
+    r"""Measure each mode's damped frequency and logarithmic decrement in a simulated swing.
+
+    The simulated state :math:`x = [q;\ \dot q]` is projected on each mode's left
+    eigenvector of the linearised state matrix, :math:`z_i = u_i^\top x` (exactly the
+    mode's own coordinate in the linear regime, whatever the damping); the extrema of
+    :math:`\mathrm{Re}\,z_i` (sign changes of its central difference, located by linear
+    interpolation, values by a local parabola) are spaced by half a damped period and
+    decay by :math:`e^{-\delta/2}` per half period. So ``omega_d = pi / spacing`` (a
+    least-squares fit of the extremum times) and ``decrement`` from a least-squares fit of
+    ``ln|Re z|`` at the extrema. Extrema below ``min_relative_amplitude`` times the first,
+    or while the whole leg is stuck, are ignored, and so is everything after the first
+    half period that departs by more than :data:`MAX_SPACING_CHANGE` from the earlier ones;
+    an overdamped mode has no extrema (nan). For a strongly damped mode, release in its
+    shape at a small angle (:func:`mode_table`) for a clean measurement.
+
+    Args:
+        swing: the simulated swing.
+        leg: the model it was simulated with, unless ``modes`` is given.
+        modes: linearised modes (default ``linear_modes(leg)``).
+    """
+    if modes is None:
+        modes = linear_modes(as_leg(leg))
+    x = np.hstack([swing.q, swing.qd])
+    moving = ~swing.stuck.all(axis=1)
+    out = []
+    for i in range(len(modes.omega_n)):
+        if not modes.oscillatory[i]:
+            out.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, 0, 0.0, math.nan))
+            continue
+        z = x @ modes.left[i]
+        xr = np.real(z) if np.abs(np.real(z)).max() >= np.abs(np.imag(z)).max() * 1e-3 else np.imag(z)
+        w_ref = modes.omega_d[i]
+        min_gap = 0.3 * math.pi / w_ref if w_ref > 0 else 0.0
+        tk, ek = _extrema(swing.t, xr, moving, min_gap)
+        a = np.abs(ek)
+        if len(a):
+            good = a >= min_relative_amplitude * a.max()
+            tk, ek, a = tk[good], ek[good], a[good]
+        # keep the regular run of extrema: stop where a half-period departs by more than
+        # MAX_SPACING_CHANGE from the median of those before (the mode has decayed into
+        # the other mode's nonlinear leakage)
+        d = np.diff(tk)
+        stop = len(tk)
+        for k in range(1, len(d)):
+            if abs(d[k] / np.median(d[:k]) - 1.0) > MAX_SPACING_CHANGE:
+                stop = k + 1
+                break
+        tk, ek, a = tk[:stop], ek[:stop], a[:stop]
+        amp0 = float(a[0]) if len(a) else 0.0
+        if len(tk) < 3:
+            out.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, len(tk), amp0, math.nan))
+            continue
+        d = np.diff(tk)
+        spread = float(np.std(d) / np.mean(d))
+        kk = np.arange(len(tk))
+        half = float(np.polyfit(kk, tk, 1)[0])
+        wd = math.pi / half
+        slope = float(np.polyfit(tk, np.log(a), 1)[0])
+        dec = -slope * 2 * half
+        zeta = dec / math.sqrt(4 * math.pi**2 + dec**2)
+        loss = float(np.median(a[:-2] - a[2:])) if len(a) > 2 else math.nan
+        out.append(ModeMeasurement(i + 1, wd, dec, zeta, len(tk), amp0, loss, spread))
+    return out
+
+
+def mode_table(leg: LegModel | LegDesign | str | None = None, *, release_deg: float = 1.0,
+               release: str = "modes", duration: float = 10.0, coulomb: bool = False,
+               label: str | None = None, **kw) -> pd.DataFrame:
+    """Simulated against linearised modes for one leg, one row per mode.
+
+    Columns: ``design, mode, omega_n`` (undamped, with Je), ``omega_d_lin, zeta_lin,
+    decrement_lin`` (linearised, with b), ``omega_d_sim, decrement_sim, zeta_sim,
+    extrema`` (measured), ``freq_rel_err = omega_d_sim / omega_d_lin - 1``,
+    ``decrement_rel_err``.
+
+    With ``release="modes"`` (default) each mode is measured in its own run, released
+    in its mode shape (largest joint angle ``release_deg``), so a strongly damped mode
+    is not buried under the other one; any other :data:`RELEASES` value measures both
+    modes in one run. By default a small release (1 deg) without Coulomb friction,
+    where the linearised model applies (Coulomb friction stops a small swing at once).
+    """
+    import pandas as pd
+
+    leg = as_leg(leg)
+    lin = linear_modes(leg, damping=kw.get("viscous", True))
+    nmodes = len(lin.omega_n)
+    if release == "modes":
+        meas = []
+        for i in range(nmodes):
+            if not lin.oscillatory[i]:
+                meas.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, 0, 0.0, math.nan))
+                continue
+            sw = free_swing(leg, release_deg, release=f"mode{i + 1}", duration=duration,
+                            coulomb=coulomb, **kw)
+            meas.append(measure_modes(sw, modes=lin)[i])
+    else:
+        sw = free_swing(leg, release_deg, release=release, duration=duration, coulomb=coulomb, **kw)
+        meas = measure_modes(sw, modes=lin)
+    rows = []
+    for i, m in enumerate(meas):
+        wl = float(lin.omega_d[i])
+        dl = float(lin.decrement[i])
+        rows.append({
+            "design": label or leg.name, "mode": i + 1, "je_hip": float(leg.armature[0]),
+            "ratio": float(leg.ratio[0]),
+            "b_hip": float(leg.viscous[0]), "omega_n": float(lin.omega_n[i]),
+            "omega_d_lin": wl, "zeta_lin": float(lin.zeta[i]), "decrement_lin": dl,
+            "omega_d_sim": m.omega_d, "decrement_sim": m.decrement, "zeta_sim": m.zeta,
+            "extrema": m.extrema,
+            "freq_rel_err": (m.omega_d / wl - 1.0) if wl > 0 and math.isfinite(m.omega_d) else math.nan,
+            "decrement_rel_err": ((m.decrement / dl - 1.0) if dl > 0 and math.isfinite(m.decrement)
+                                  else math.nan),
+        })
+    return pd.DataFrame(rows)
+
+
+def compare_designs(designs: dict[str, LegDesign] | None = None, *, release_deg: float = 1.0,
+                    duration: float = 10.0, coulomb: bool = False, **kw) -> pd.DataFrame:
+    """:func:`mode_table` for several designs (default: Je x {0, 0.5, 1, 2} at N = 50, 100, 160)."""
+    import pandas as pd
+
+    if designs is None:
+        designs = default_comparison_designs()
+    frames = [mode_table(d, release_deg=release_deg, duration=duration, coulomb=coulomb,
+                         label=k, **kw) for k, d in designs.items()]
+    return pd.concat(frames, ignore_index=True)
+
+
+def default_comparison_designs(base: LegDesign = EXOROBOWALKER) -> dict[str, LegDesign]:
+    """Je x {0, 0.5, 1, 2} of the standard Je at N = 50, 100, 160 (N sets b; Je set directly)."""
+    je0 = base.je[0]
+    out = {}
+    for n in (50, 100, 160):
+        for r in (0.0, 0.5, 1.0, 2.0):
+            out[f"N={n}, Je={r:g}x"] = base.with_ratio(n).with_inertia(je0 * r)
+    return out
+
+
+# -- transparency map ------------------------------------------------------------------------
+
+def breakaway_angle(leg: LegModel, tau_c, release: str = "hip") -> float:
+    """Smallest release angle [deg] at which the leg leaves its release position at all.
+
+    At rest, the leg stays put if gravity does not overcome static friction at any joint:
+    ``|G_j(q0)| <= tau_c,j`` for all j (then "all stuck" is the unique consistent mode).
+    Bisection on the release angle in (0, 90] deg; ``inf`` if it never moves there.
+    """
+    model = leg.model
+    data = model.createData()
+    tc = np.asarray(tau_c, dtype=float)
+
+    def moves(deg):
+        q = release_state(leg, deg, release)
+        g = pin.computeGeneralizedGravity(model, data, q)
+        return bool(np.any(np.abs(g) > tc))
+
+    if not moves(90.0):
+        return math.inf
+    lo, hi = 0.0, 90.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if mid <= 0 or not moves(mid):
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+def transparency_map(leg: LegModel | LegDesign | str | None = None, je=None, ratios=None, *,
+                     release_deg: float = 20.0) -> pd.DataFrame:
+    r"""Linearised natural frequencies over a grid of reflected inertia Je and gear ratio N.
+
+    Je (both joints) is set directly and N sets the friction of eq. 2 (``b(N)``,
+    ``tau_c(N)``), so the two are varied independently as in the paper's Figs. 5 and 10;
+    the eq. 1 relation ``Je = (J_m + J_HD + J_F) N^2`` is one curve of the map
+    (column ``je_eq1``). The rigid-body ``M`` and ``K`` come from ``leg`` once; the
+    design's friction law is used (CSD-20 for a URDF without an exopin design).
+
+    Columns: ``je, ratio, b, tau_c, je_eq1``, per mode ``omega_n{i}, omega_d{i}, zeta{i}``,
+    and ``breakaway_deg`` (smallest hip release that moves the leg at all, from
+    ``tau_c(N)``) and ``moves`` (whether a ``release_deg`` hip release moves it).
+    """
+    import pandas as pd
+
+    from exopin.leg.friction import CSD20
+
+    leg = as_leg(leg)
+    leg.require_leg()
+    design = leg.design
+    law = design.hip.law if design is not None else CSD20
+    rotor = design.hip.rotor_inertia if design is not None else (1.81e-5 + 9e-6 + 2e-6)
+    je = np.linspace(0.0, 1.5, 61) if je is None else np.asarray(je, dtype=float)
+    ratios = np.linspace(30.0, 200.0, 69) if ratios is None else np.asarray(ratios, dtype=float)
+    for n in ratios:
+        law.check_ratio(float(n), param="ratio")
+    if np.any(~np.isfinite(je)) or np.any(je < 0):
+        raise SimulationError("je: must be finite numbers >= 0 kg m^2")
+    M, K, _ = linearise(leg)
+    M0 = M - np.diag(np.asarray(leg.model.armature, dtype=float))
+    rows = []
+    brk = {}
+    for n in ratios:
+        tc = law.coulomb(float(n))
+        brk[float(n)] = breakaway_angle(leg, np.full(leg.nv, tc))
+    for n in ratios:
+        b = law.viscous(float(n))
+        tc = law.coulomb(float(n))
+        for J in je:
+            lm = modes_from_matrices(M0 + np.eye(leg.nv) * J, K, np.eye(leg.nv) * b)
+            row = {"je": float(J), "ratio": float(n), "b": b, "tau_c": tc,
+                   "je_eq1": rotor * float(n) ** 2}
+            for i in range(leg.nv):
+                row[f"omega_n{i + 1}"] = float(lm.omega_n[i])
+                row[f"omega_d{i + 1}"] = float(lm.omega_d[i])
+                row[f"zeta{i + 1}"] = float(lm.zeta[i])
+            row["breakaway_deg"] = brk[float(n)]
+            row["moves"] = bool(release_deg > brk[float(n)])
+            rows.append(row)
+    return pd.DataFrame(rows)

@@ -1,0 +1,300 @@
+"""Sweeps: designs x frequencies -> one tidy table row per design x omega x joint.
+
+Inputs may be :class:`~exopin.leg.design.LegDesign` objects, loaded
+:class:`~exopin.leg.model.LegModel` objects or URDF paths. The default engine
+(``"regressor"``, :mod:`exopin.dynamics.regressor`) groups designs by kinematics and
+evaluates all variants and frequencies at once; ``"reference"`` runs the
+plain per-sample RNEA of :mod:`exopin.dynamics.inverse`. Both give the same numbers.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from tqdm.auto import tqdm
+
+from exopin.leg.design import LegDesign
+from exopin.dynamics.inverse import inverse_dynamics
+from exopin.dynamics.regressor import IDEAL_P2P, Basis, MetricCurve, Params, design_params, kinematics_key, model_params
+from exopin.exceptions import DesignError, TrajectoryError
+from exopin.analysis.metrics import METRICS, period_metrics, refine_minimum
+from exopin.leg.model import JOINT_ROLES, LegModel, load_model
+from exopin.dynamics.trajectory import DEFAULT_SAMPLES, PaperSwing, check_omega, check_samples
+
+ENGINES = ("regressor", "reference", "parallel")
+DEFAULT_OMEGA = (0.1, 10.0, 200)
+"""Default frequency grid: 0.1 ... 10 rad/s, 200 points (the paper's range)."""
+
+Item = LegDesign | LegModel | str | os.PathLike
+
+
+def omega_grid(omega_min: float = 0.1, omega_max: float = 10.0, n: int = 200, *,
+               spacing: str = "linear") -> np.ndarray:
+    """A frequency grid [rad/s], ``linear`` or ``log`` spaced, end points included."""
+    lo = check_omega(omega_min, param="omega_min")
+    hi = check_omega(omega_max, param="omega_max")
+    if hi <= lo:
+        raise TrajectoryError(f"omega_max: must be greater than omega_min ({lo:g}), got {omega_max!r}")
+    if isinstance(n, bool) or int(n) != n or not 1 <= int(n) <= 100_000:
+        raise TrajectoryError(f"n_omega: must be an integer in [1, 100000], got {n!r}")
+    if spacing == "linear":
+        return np.linspace(lo, hi, int(n))
+    if spacing == "log":
+        return np.geomspace(lo, hi, int(n))
+    raise TrajectoryError(f"spacing: must be linear or log, got {spacing!r}")
+
+
+def _check_engine(engine: str) -> str:
+    if engine not in ENGINES:
+        raise TrajectoryError(f"engine: must be one of {', '.join(ENGINES)}, got {engine!r}")
+    return engine
+
+
+def name_items(items: Item | Iterable[Item] | Mapping[str, Item]) -> list[tuple[str, Item]]:
+    """Pair each input with a unique name (mapping keys, design names or URDF stems)."""
+    if isinstance(items, Mapping):
+        pairs = [(str(k), v) for k, v in items.items()]
+    else:
+        if isinstance(items, (LegDesign, LegModel, str, os.PathLike)):
+            items = [items]
+        pairs = []
+        for it in items:
+            if isinstance(it, LegDesign):
+                pairs.append((it.name, it))
+            elif isinstance(it, LegModel):
+                pairs.append((it.name, it))
+            else:
+                stem = os.path.basename(str(it))
+                for suf in (".urdf", ".xml", ".xacro"):
+                    stem = stem.removesuffix(suf)
+                pairs.append((stem, it))
+    seen: set[str] = set()
+    for name, _ in pairs:
+        if name in seen:
+            raise DesignError(f"design: the name {name!r} is used twice; give each design a unique name")
+        seen.add(name)
+    return pairs
+
+
+def joint_labels(nv: int, names: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """Row labels of the joints: hip, knee for two-joint legs."""
+    return JOINT_ROLES if nv == 2 else tuple(names)
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Metrics of every design at every frequency.
+
+    Attributes:
+        names: design names, length D.
+        omegas: frequencies [rad/s], length W.
+        joints: joint labels, length nv.
+        values: metric name -> array (D, W, nv).
+    """
+
+    names: tuple[str, ...]
+    omegas: np.ndarray
+    joints: tuple[str, ...]
+    values: dict[str, np.ndarray]
+
+    def frame(self) -> pd.DataFrame:
+        """Tidy table: one row per design x omega x joint, columns design, omega, joint, metrics."""
+        D, W, J = len(self.names), len(self.omegas), len(self.joints)
+        df = pd.DataFrame({
+            "design": np.repeat(np.array(self.names, dtype=object), W * J),
+            "omega": np.tile(np.repeat(self.omegas, J), D),
+            "joint": np.tile(np.array(self.joints, dtype=object), D * W),
+        })
+        for m in METRICS:
+            df[m] = self.values[m].reshape(-1)
+        return df
+
+    def curve(self, name: str, metric: str, joint: str) -> np.ndarray:
+        """One curve: ``metric`` of design ``name`` at ``joint`` over the frequencies."""
+        return self.values[metric][self.names.index(name), :, self.joints.index(joint)]
+
+
+def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMPLES,
+             derivative: str = "analytic", engine: str = "regressor",
+             progress: bool | None = None, db_reference=None) -> SweepResult:
+    """Compute every metric of every design at every frequency.
+
+    Args:
+        items: designs, models or URDF paths (a list, a mapping name -> item, or one).
+        omegas: frequencies [rad/s]; default :data:`DEFAULT_OMEGA`.
+        trajectory: a phase trajectory (default :func:`~exopin.dynamics.trajectory.PaperSwing`).
+        samples: samples per period n.
+        derivative: ``"analytic"`` or ``"backward"`` (eqs. 19-20).
+        engine: ``"regressor"`` (batched), ``"reference"`` (per-sample RNEA) or
+            ``"parallel"`` (``pin.rneaInParallel``, one model pool per design: :mod:`exopin.dynamics.parallel`).
+        progress: show a progress bar (None: only on a terminal).
+        db_reference: the ideal pendulum that eq. 18 divides by. None (default):
+            each design's own ideal (same masses and lengths, eq. 14). A design
+            or model: that design's ideal for every design (the paper's figures
+            compare every case with the standard ExoRoboWalker's ideal pendulum).
+    """
+    _check_engine(engine)
+    w = omega_grid(*DEFAULT_OMEGA) if omegas is None else np.asarray(
+        [check_omega(x) for x in np.atleast_1d(omegas)], dtype=float)
+    traj = PaperSwing() if trajectory is None else trajectory
+    n = check_samples(samples)
+    pairs = name_items(items)
+    if not pairs:
+        raise DesignError("design: give at least one design or URDF")
+    phase = traj.phase_samples(n, derivative)
+    nv = phase.q.shape[1]
+    out = {m: np.empty((len(pairs), len(w), nv)) for m in METRICS}
+    disable = (not progress) if progress is not None else None
+
+    # resolve URDF paths to models once; designs stay designs (grouped by kinematics)
+    resolved: list[tuple[str, LegDesign | LegModel]] = []
+    for name, it in pairs:
+        if isinstance(it, (LegDesign, LegModel)):
+            resolved.append((name, it))
+        else:
+            resolved.append((name, load_model(it)))
+    joint_names: tuple[str, ...] = ()
+    for _, it in resolved:
+        leg_nv = it.nv if isinstance(it, LegModel) else 2
+        if leg_nv != nv:
+            raise TrajectoryError(f"trajectory: drives {nv} joints but {it.name} has {leg_nv}")
+        if isinstance(it, LegModel):
+            if nv == 2:
+                it.require_leg()
+            joint_names = joint_names or it.joint_names
+
+    def store(idx: list[int], metrics: dict[str, np.ndarray]) -> None:
+        for m in METRICS:
+            out[m][idx] = metrics[m]
+
+    if engine == "reference":
+        bar = tqdm(total=len(resolved) * len(w), desc="sweep (reference)", unit="case", disable=disable)
+        for i, (_, it) in enumerate(resolved):
+            leg = it if isinstance(it, LegModel) else load_model(it)
+            for j, wj in enumerate(w):
+                tr = inverse_dynamics(leg, phase.at(wj))
+                met = period_metrics(tr.total, tr.ideal, tr.samples.qd)
+                for m in METRICS:
+                    out[m][i, j] = met[m]
+                bar.update(1)
+        bar.close()
+    elif engine == "parallel":  # rneaInParallel, one ModelPool per design (exopin.dynamics.parallel)
+        from exopin.dynamics.regressor import kinematic_model
+        from exopin.dynamics.parallel import evaluate_models
+
+        bar = tqdm(total=len(resolved), desc="sweep (parallel)", unit="design", disable=disable)
+        legs = (it if isinstance(it, LegModel) else kinematic_model(it) for _, it in resolved)
+        store(list(range(len(resolved))), evaluate_models(legs, phase, w, progress=bar.update))
+        bar.close()
+    else:
+        groups: dict[object, list[int]] = {}
+        for i, (_, it) in enumerate(resolved):
+            key = kinematics_key(it) if isinstance(it, LegDesign) else ("model", i)
+            groups.setdefault(key, []).append(i)
+        bar = tqdm(total=len(resolved), desc="sweep", unit="design", disable=disable)
+        for key, idx in groups.items():
+            first = resolved[idx[0]][1]
+            if isinstance(first, LegDesign):
+                basis = Basis.for_design(first, phase)
+                params = Params.stack([design_params(resolved[i][1]) for i in idx])
+            else:
+                basis = Basis(first, phase)
+                params = model_params(first)
+            for sl, met in basis.metric_chunks(params, w):
+                store(idx[sl], met)
+                bar.update(sl.stop - sl.start)
+        bar.close()
+    if db_reference is not None:
+        ref_p2p = reference_p2p(db_reference, w, phase_trajectory=traj, samples=n, derivative=derivative)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out["magnitude_db"] = 20.0 * np.log10(out["torque_p2p"] / ref_p2p[None])
+    return SweepResult(tuple(nm for nm, _ in pairs), w, joint_labels(nv, joint_names), out)
+
+
+def ideal_of(item: LegDesign | LegModel | str | os.PathLike) -> LegDesign | LegModel:
+    """The ideal pendulum (Je = 0, no friction) of a design, model or URDF path."""
+    if isinstance(item, LegDesign):
+        return item.ideal()
+    leg = item if isinstance(item, LegModel) else load_model(item)
+    return leg.ideal()
+
+
+def reference_p2p(reference, omegas, *, phase_trajectory=None, samples: int = DEFAULT_SAMPLES,
+                  derivative: str = "analytic") -> np.ndarray:
+    """Peak-to-peak torque (W, nv) of ``reference``'s ideal pendulum: the denominator of eq. 18."""
+    ideal = ideal_of(reference)
+    res = evaluate({"reference": ideal}, omegas, trajectory=phase_trajectory, samples=samples,
+                   derivative=derivative, progress=False)
+    return res.values["torque_p2p"][0]
+
+
+def sweep(items, omegas=None, **kwargs) -> pd.DataFrame:
+    """:func:`evaluate` as a tidy DataFrame (one row per design x omega x joint)."""
+    return evaluate(items, omegas, **kwargs).frame()
+
+
+def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db",
+                      reference: bool = False, trajectory=None, samples: int = DEFAULT_SAMPLES,
+                      derivative: str = "analytic", grid=None, db_reference=None) -> np.ndarray:
+    """Frequency [rad/s] per joint where ``metric`` is smallest over ``grid``, refined.
+
+    With ``reference=True`` the metric is the ideal pendulum's torque amplitude
+    (``p2p(tau_hat)``): the frequency markers w_hat of the paper's figures.
+    Otherwise it is the design's ``metric`` (e.g. ``magnitude_db``, Fig. 7).
+    A minimum on the grid's edge is returned as that edge (no interior minimum).
+    ``db_reference`` is the ideal pendulum eq. 18 divides by (see :func:`evaluate`).
+    """
+    traj = PaperSwing() if trajectory is None else trajectory
+    g = omega_grid(0.1, 10.0, 400, spacing="log") if grid is None else np.asarray(grid, float)
+    phase = traj.phase_samples(check_samples(samples), derivative)
+    if isinstance(item, LegDesign):
+        basis, params = Basis.for_design(item, phase), design_params(item)
+    else:
+        basis, params = Basis(item, phase), model_params(item)
+    ref = None
+    if db_reference is not None and metric == "magnitude_db" and not reference:
+        ideal = ideal_of(db_reference)
+        if isinstance(ideal, LegDesign):
+            ref = (Basis.for_design(ideal, phase), design_params(ideal))
+        else:
+            ref = (Basis(ideal, phase), model_params(ideal))
+    # the metric as a cheap function of omega (engine.MetricCurve: same numbers as period_metrics)
+    values = MetricCurve(basis, params, IDEAL_P2P if reference else metric, reference=ref)
+
+    table = values(g)  # (W, nv)
+    result = np.empty(table.shape[1])
+    for j in range(table.shape[1]):
+        col = table[:, j]
+        i = int(np.nanargmin(col))
+        if i in (0, len(g) - 1):
+            result[j] = g[i]
+        else:
+            result[j] = refine_minimum(lambda x, j=j: float(values([x])[0, j]), g, col)
+    return result
+
+
+def frequency_markers(design: LegDesign, **kwargs) -> np.ndarray:
+    """The figures' markers w_hat_1n, w_hat_2n [rad/s]: minimum torque amplitude of the ideal pendulum."""
+    return minimum_frequency(design.ideal(), reference=True, **kwargs)
+
+
+def swing_frame(leg: LegModel, samples, *, parts: bool = False) -> pd.DataFrame:
+    """One period as a table: ``t, q_*, qd_*, qdd_*, tau_*, tau_hat_*, power_*`` (and parts)."""
+    tr = inverse_dynamics(leg, samples)
+    labels = joint_labels(leg.nv, leg.joint_names)
+    cols: dict[str, np.ndarray] = {"t": samples.t}
+    for key, arr in (("q", samples.q), ("qd", samples.qd), ("qdd", samples.qdd), ("tau", tr.total),
+                     ("tau_hat", tr.ideal), ("power", tr.power)):
+        for j, lab in enumerate(labels):
+            cols[f"{key}_{lab}"] = arr[:, j]
+    if parts:
+        from exopin.dynamics.inverse import PARTS
+
+        for part in PARTS:
+            for j, lab in enumerate(labels):
+                cols[f"{part}_{lab}"] = tr.part(part)[:, j]
+    return pd.DataFrame(cols)

@@ -1,0 +1,717 @@
+r"""Cross-engine check: the same URDF in MuJoCo and in Pinocchio.
+
+A URDF is loaded twice: by :func:`exopin.leg.model.load_model` (Pinocchio, with
+``model.armature = Je`` from the transmissions, ``damping = b`` and
+``friction = tau_c`` from ``<dynamics>``) and by MuJoCo's URDF compiler, whose
+``dof_armature``, ``dof_damping`` and ``dof_frictionloss`` are then set from
+the Pinocchio model (MuJoCo ignores transmissions; the values it read from
+``<dynamics>`` itself are compared with Pinocchio's and reported). Along the
+paper's swing (or any joint states), MuJoCo's ``mj_inverse`` is run with
+fields switched off one at a time, so each part of eq. 3 is isolated in
+MuJoCo exactly as :func:`exopin.dynamics.inverse.inverse_dynamics` isolates it:
+
+=============  ==========================================================
+part           MuJoCo run (``qfrc_inverse``)
+=============  ==========================================================
+gravity        :math:`\dot q = 0,\ \ddot q = 0`, gravity on
+inertial       :math:`\dot q = 0`, gravity off: :math:`M(q)\ddot q` incl. Je
+armature       inertial minus the same run with ``dof_armature = 0``
+coriolis       :math:`\ddot q = 0`, gravity and damping off
+viscous        :math:`\ddot q = 0`, gravity off, damping on minus off
+coulomb        full run with ``frictionloss`` minus the same without
+=============  ==========================================================
+
+The first five (and their sum) are rigid-body algebra that both engines
+evaluate exactly: they must agree to rounding (tests hold them to 1e-8
+relative on random designs; measured ~1e-14).
+
+**Coulomb is different by construction.** MuJoCo has no ``sgn``: its
+``frictionloss`` is a *soft constraint*. In inverse dynamics the constraint
+force is analytic (not iterative: the solver choice does not matter), per
+joint
+
+.. math::
+
+    \tau_{c,\mathrm{MuJoCo}} = \operatorname{clip}\!\left(
+        \frac{\ddot q + B\,\dot q}{R},\ -\tau_c,\ \tau_c\right),
+    \qquad B = \frac{2}{d_{\max}\,t_c},
+
+with the reference time constant :math:`t_c` (``solreffriction``, default
+0.02 s, clamped to at least two timesteps), the impedance :math:`d_{\max}`
+(``solimpfriction``, default 0.95) and the regulariser
+:math:`R = \frac{1-d}{d}\,\hat A^{-1}_{jj}` (from the joint's inverse
+inertia at ``qpos0``). So MuJoCo equals :math:`\tau_c\,\mathrm{sgn}(\dot q)`
+except in a band around each velocity reversal: it switches on the sign of
+:math:`\dot q + \ddot q/B \approx \dot q(t + 1/B)`, i.e. about
+:math:`1/B = d_{\max} t_c/2` (9.5 ms by default) *early*, and ramps
+linearly instead of jumping, over a velocity width :math:`R\tau_c/B`. The
+Coulomb difference is therefore up to :math:`2\tau_c` at a few samples near
+each reversal and exactly zero elsewhere; :class:`CoulombCheck` reports its
+size, the fraction of samples it touches, the largest difference outside the
+switching band, and the residual of MuJoCo's Coulomb against the formula
+above (rounding), which is the explanation made quantitative.
+
+MuJoCo is an optional dependency (``pip install 'exopin[validate]'``); it is
+imported only when a function here needs it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from exopin.exceptions import ExopinError, ValidationError
+from exopin.leg.model import LegModel, load_model
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+MUJOCO_MISSING = "validate needs MuJoCo: pip install 'exopin[validate]'"
+EXACT_PARTS = ("inertial", "armature", "coriolis", "gravity", "viscous", "rigid_total")
+"""Parts that must agree to rounding (``rigid_total`` = their sum without Coulomb)."""
+ALL_PARTS = EXACT_PARTS + ("coulomb", "total")
+DEFAULT_OMEGAS = (0.5, 1.0, 2.0, 3.5, 5.0, 7.5, 10.0)
+"""Swing frequencies [rad/s] of the default check."""
+SCALE_FLOOR = 1e-6
+"""A part is measured against at least this fraction of the joint's largest rigid-body torque."""
+DEFAULT_TOLERANCE = 1e-8
+"""Largest accepted relative difference of the exact parts."""
+REFERENCE_ROBOT = "double_pendulum_simple"
+MUJOCO_COMPILER = (
+    '<mujoco><compiler angle="radian" inertiafromgeom="false" fusestatic="false" '
+    'discardvisual="true" balanceinertia="false"/></mujoco>'
+)
+"""Compiler element injected into URDFs that carry none (keeps inertias as given)."""
+BOUND_INERTIA = 1e-14
+"""``boundinertia`` [kg m^2] used only when MuJoCo refuses a moving body without rotational
+inertia (exopin's own URDFs carry it: their point masses have none). It adds
+``1e-14 * qdd`` to the inertial torque, ~1e-14 relative."""
+
+
+
+def import_mujoco():
+    """Import MuJoCo lazily.
+
+    Raises:
+        ValidationError: ``validate needs MuJoCo: pip install 'exopin[validate]'``.
+    """
+    try:
+        import mujoco
+    except ImportError:
+        raise ValidationError(MUJOCO_MISSING) from None
+    return mujoco
+
+
+def with_mujoco_compiler(urdf: str, *, bound_inertia: float | None = None) -> str:
+    """Return ``urdf`` with :data:`MUJOCO_COMPILER` inserted if it has no ``<mujoco>`` element.
+
+    Without it MuJoCo fuses static bodies and may recompute inertias from
+    geometry; the inserted element keeps every ``<inertial>`` exactly.
+
+    Args:
+        urdf: URDF text.
+        bound_inertia: add ``boundinertia`` [kg m^2] to the inserted compiler element.
+    """
+    if re.search(r"<mujoco[\s>]", urdf):
+        return urdf
+    m = re.search(r"<robot\b[^>]*>", urdf)
+    if m is None:
+        raise ValidationError("urdf: no <robot> element found")
+    el = MUJOCO_COMPILER
+    if bound_inertia is not None:
+        el = el.replace("/></mujoco>", f' boundinertia="{bound_inertia!r}"/></mujoco>')
+    return urdf[: m.end()] + "\n  " + el + urdf[m.end():]
+
+
+@dataclass
+class MujocoLeg:
+    """A MuJoCo model of a :class:`~exopin.leg.model.LegModel`, joint by joint in Pinocchio's order.
+
+    Attributes:
+        model: the ``mujoco.MjModel`` (armature, damping, frictionloss set from Pinocchio;
+            contacts and joint limits disabled).
+        data: a ``mujoco.MjData``.
+        dof: MuJoCo dof index of each Pinocchio velocity index.
+        read_damping, read_frictionloss: what MuJoCo itself read from ``<dynamics>``
+            (Pinocchio order), before being overwritten.
+        kinematic_error: largest body-position difference between the engines over
+            random configurations [m] (checks joint order and axis signs).
+        warnings: MuJoCo's compile warnings (collected, not printed or logged to a file).
+    """
+
+    model: Any
+    data: Any
+    dof: np.ndarray
+    read_damping: np.ndarray
+    read_frictionloss: np.ndarray
+    kinematic_error: float
+    warnings: tuple[str, ...] = ()
+
+
+def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
+               solimp: tuple[float, ...] | None = None, kinematic_tol: float = 1e-9,
+               seed: int = 0) -> MujocoLeg:
+    """Compile ``leg.urdf`` in MuJoCo and map its joints onto Pinocchio's.
+
+    Args:
+        leg: the Pinocchio leg (its URDF text is compiled).
+        solref, solimp: override MuJoCo's friction-loss constraint parameters
+            (``dof_solref``, ``dof_solimp``); None keeps MuJoCo's defaults.
+        kinematic_tol: accepted body-position difference [m] between engines.
+        seed: seed of the random configurations of the kinematic check.
+
+    Raises:
+        ValidationError: MuJoCo missing, the URDF does not compile, a joint is missing
+            or not a hinge, or the engines disagree on the kinematics (order or sign).
+    """
+    mujoco = import_mujoco()
+    import pinocchio as pin
+
+    warnings_: list[str] = []
+    previous = mujoco.get_mju_user_warning()
+    # MuJoCo's default handler prints compile warnings and appends them to MUJOCO_LOG.TXT in
+    # the working directory; collect them instead (MujocoLeg.warnings)
+    mujoco.set_mju_user_warning(lambda msg: warnings_.append(str(msg).strip()))
+    try:
+        try:
+            mj = mujoco.MjModel.from_xml_string(with_mujoco_compiler(leg.urdf))
+        except ValueError as e:
+            if "inertia" not in str(e):
+                raise
+            mj = mujoco.MjModel.from_xml_string(
+                with_mujoco_compiler(leg.urdf, bound_inertia=BOUND_INERTIA))
+    except ValueError as e:
+        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise ValidationError(f"urdf: MuJoCo cannot compile it: {first}") from None
+    finally:
+        mujoco.set_mju_user_warning(previous)
+    pm = leg.model
+    if mj.nv != pm.nv:
+        raise ValidationError(f"urdf: MuJoCo has {mj.nv} degrees of freedom, Pinocchio {pm.nv}")
+    dof = np.empty(pm.nv, dtype=int)
+    qadr = np.empty(pm.nv, dtype=int)
+    for jid in range(1, pm.njoints):
+        j = pm.joints[jid]
+        if j.nv == 0:
+            continue
+        name = pm.names[jid]
+        if j.nv != 1 or j.nq != 1:
+            raise ValidationError(f"urdf: joint {name!r} is not 1-DoF; only revolute legs are checked")
+        mid = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_JOINT, name)
+        if mid < 0:
+            raise ValidationError(f"urdf: MuJoCo has no joint named {name!r}")
+        if mj.jnt_type[mid] != mujoco.mjtJoint.mjJNT_HINGE:
+            raise ValidationError(f"urdf: MuJoCo compiled joint {name!r} as a non-hinge joint")
+        dof[j.idx_v] = mj.jnt_dofadr[mid]
+        qadr[j.idx_v] = mj.jnt_qposadr[mid]
+    read_damping = np.array(mj.dof_damping[dof], dtype=float)
+    read_floss = np.array(mj.dof_frictionloss[dof], dtype=float)
+    mj.dof_armature[dof] = pm.armature
+    mj.dof_damping[dof] = pm.damping
+    mj.dof_frictionloss[dof] = pm.friction
+    mj.jnt_stiffness[:] = 0.0
+    mj.opt.gravity[:] = np.asarray(pm.gravity.linear, dtype=float)
+    mj.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT) | int(
+        mujoco.mjtDisableBit.mjDSBL_LIMIT) | int(mujoco.mjtDisableBit.mjDSBL_EQUALITY)
+    if solref is not None:
+        mj.dof_solref[dof] = np.asarray(solref, dtype=float)
+    if solimp is not None:
+        mj.dof_solimp[dof] = np.asarray(solimp, dtype=float)
+    data = mujoco.MjData(mj)
+
+    # kinematic check: body origins in world, by link name, at random configurations
+    pd_ = pm.createData()
+    rng = np.random.default_rng(seed)
+    err = 0.0
+    frames = {pm.frames[i].name: i for i in range(pm.nframes)
+              if pm.frames[i].type == pin.FrameType.BODY}
+    for _ in range(3):
+        q = rng.uniform(-math.pi, math.pi, pm.nq)
+        pin.framesForwardKinematics(pm, pd_, q)
+        data.qpos[:] = 0.0
+        data.qpos[qadr] = q
+        mujoco.mj_kinematics(mj, data)
+        for b in range(1, mj.nbody):
+            bname = mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_BODY, b)
+            if bname in frames:
+                d = np.linalg.norm(data.xpos[b] - pd_.oMf[frames[bname]].translation)
+                err = max(err, float(d))
+    if err > kinematic_tol:
+        raise ValidationError(
+            f"urdf: MuJoCo and Pinocchio place the bodies {err:.3g} m apart at the same joint "
+            "angles (joint order or axis sign differ); the check needs the same kinematics")
+    if not np.array_equal(qadr, dof):
+        # for hinge-only trees qpos and qvel addresses coincide; keep one map
+        raise ValidationError("urdf: MuJoCo's qpos and qvel layouts differ (not a hinge-only tree)")
+    return MujocoLeg(mj, data, dof, read_damping, read_floss, err, tuple(warnings_))
+
+
+def _inverse(ml: MujocoLeg, q, qd, qdd) -> np.ndarray:
+    """``mj_inverse`` at each state: the joint forces only."""
+    return _inverse_with_friction(ml, q, qd, qdd)[0]
+
+
+@dataclass(frozen=True)
+class SoftCoulomb:
+    """MuJoCo's friction-loss law at the sampled states (per joint, Pinocchio order).
+
+    Attributes:
+        coulomb: MuJoCo's Coulomb torque ``full(frictionloss) - full(no frictionloss)`` [N m].
+        predicted: ``clip((qdd + B qd)/R, -tau_c, tau_c)`` from the constraint's
+            ``efc_R`` and ``efc_aref`` [N m].
+        B: reference damping ``2/(d_max t_c)`` [1/s] (``-aref/qd``).
+        R: constraint regulariser [rad/s^2 / N m].
+    """
+
+    coulomb: np.ndarray
+    predicted: np.ndarray
+    B: np.ndarray
+    R: np.ndarray
+
+
+def mujoco_parts(ml: MujocoLeg, q, qd, qdd) -> dict[str, np.ndarray]:
+    """The parts of eq. 3 from MuJoCo's ``mj_inverse``, isolated by switching fields off.
+
+    Args:
+        ml: the MuJoCo leg from :func:`mujoco_leg`.
+        q, qd, qdd: joint states (n, nv) in Pinocchio order [rad, rad/s, rad/s^2].
+
+    Returns:
+        ``{part: (n, nv)}`` for :data:`ALL_PARTS` plus ``"soft"`` (a :class:`SoftCoulomb`).
+    """
+    import mujoco
+
+    m = ml.model
+    q, qd, qdd = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (q, qd, qdd))
+    zero = np.zeros_like(q)
+    g0 = m.opt.gravity.copy()
+    damp0 = m.dof_damping.copy()
+    arm0 = m.dof_armature.copy()
+    flags0 = m.opt.disableflags
+    no_fl = flags0 | int(mujoco.mjtDisableBit.mjDSBL_FRICTIONLOSS)
+    try:
+        m.opt.disableflags = no_fl
+        rigid_total = _inverse(ml, q, qd, qdd)
+        gravity = _inverse(ml, q, zero, zero)
+        m.opt.gravity[:] = 0.0
+        inertial = _inverse(ml, q, zero, qdd)
+        m.dof_armature[:] = 0.0
+        armature = inertial - _inverse(ml, q, zero, qdd)
+        m.dof_armature[:] = arm0
+        viscous_on = _inverse(ml, q, qd, zero)
+        m.dof_damping[:] = 0.0
+        coriolis = _inverse(ml, q, qd, zero)
+        viscous = viscous_on - coriolis
+        m.dof_damping[:] = damp0
+        m.opt.gravity[:] = g0
+        m.opt.disableflags = flags0
+        total, B, R = _inverse_with_friction(ml, q, qd, qdd)
+    finally:
+        m.opt.gravity[:] = g0
+        m.dof_damping[:] = damp0
+        m.dof_armature[:] = arm0
+        m.opt.disableflags = flags0
+    coulomb = total - rigid_total
+    floss = np.asarray(m.dof_frictionloss[ml.dof], dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pred = np.where(R > 0, np.clip((qdd + B * qd) / np.where(R > 0, R, 1.0), -floss, floss), 0.0)
+    return {"inertial": inertial, "armature": armature, "coriolis": coriolis, "gravity": gravity,
+            "viscous": viscous, "rigid_total": rigid_total, "coulomb": coulomb, "total": total,
+            "soft": SoftCoulomb(coulomb, pred, B, R)}
+
+
+def _inverse_with_friction(ml: MujocoLeg, q, qd, qdd):
+    """Full ``mj_inverse`` with friction loss; also read each friction row's B and R."""
+    import mujoco
+
+    m, d, idx = ml.model, ml.data, ml.dof
+    n, nv = q.shape
+    out = np.empty((n, nv))
+    B = np.zeros((n, nv))
+    R = np.zeros((n, nv))
+    pos = {int(v): i for i, v in enumerate(idx)}
+    fdof = int(mujoco.mjtConstraint.mjCNSTR_FRICTION_DOF)
+    B_cached = _reference_damping(m, idx)
+    for k in range(n):
+        d.qpos[idx] = q[k]
+        d.qvel[idx] = qd[k]
+        d.qacc[idx] = qdd[k]
+        mujoco.mj_inverse(m, d)
+        out[k] = d.qfrc_inverse[idx]
+        for r in range(d.nefc):
+            if d.efc_type[r] == fdof and int(d.efc_id[r]) in pos:
+                i = pos[int(d.efc_id[r])]
+                R[k, i] = d.efc_R[r]
+                B[k, i] = B_cached[i]
+    return out, B, R
+
+
+def _reference_damping(m, idx) -> np.ndarray:
+    """``B = 2/(d_max t_c)`` of each dof's friction constraint (MuJoCo's aref = -B v)."""
+    out = np.empty(len(idx))
+    for i, j in enumerate(idx):
+        tc, _ratio = m.dof_solref[j]
+        dmax = m.dof_solimp[j][1]
+        if tc > 0:
+            tc = max(tc, 2.0 * m.opt.timestep)  # MuJoCo's refsafe clamp
+            out[i] = 2.0 / (dmax * tc)
+        else:  # direct (negative) solref: -stiffness, -damping
+            out[i] = -m.dof_solref[j][1]
+    return out
+
+
+def pinocchio_parts(leg: LegModel, samples) -> dict[str, np.ndarray]:
+    """The same parts from :func:`exopin.dynamics.inverse.inverse_dynamics` (the project's pipeline).
+
+    ``armature`` is ``inertial + coriolis + gravity - ideal`` (= ``Je qdd``), so
+    the ideal reference of eq. 14 is exercised too.
+    """
+    from exopin.dynamics.inverse import inverse_dynamics
+
+    tr = inverse_dynamics(leg, samples)
+    rigid = tr.inertial + tr.coriolis + tr.gravity + tr.viscous
+    return {"inertial": tr.inertial, "armature": tr.inertial + tr.coriolis + tr.gravity - tr.ideal,
+            "coriolis": tr.coriolis, "gravity": tr.gravity, "viscous": tr.viscous,
+            "rigid_total": rigid, "coulomb": tr.coulomb, "total": tr.total}
+
+
+def relative_difference(a: np.ndarray, b: np.ndarray, axis: int = 0, floor=0.0
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""Largest difference along ``axis`` and its size relative to the part.
+
+    .. math:: r_j = \frac{\max_k |a_{kj} - b_{kj}|}
+                        {\max(\max_k |a_{kj}|,\ \max_k |b_{kj}|,\ f_j)}
+
+    with a floor :math:`f_j` (:func:`compare_swing` uses
+    :data:`SCALE_FLOOR` times the joint's largest rigid-body torque, so that a
+    part that is zero in exact arithmetic, e.g. the armature of a model
+    without Je, is not measured against its own rounding noise). 0 when the
+    denominator is 0 and the difference too.
+
+    Returns:
+        ``(max_abs_diff, scale, rel)`` per joint (``scale`` is the denominator).
+    """
+    diff = np.max(np.abs(a - b), axis=axis)
+    scale = np.maximum(np.max(np.abs(a), axis=axis), np.max(np.abs(b), axis=axis))
+    scale = np.maximum(scale, floor)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rel = np.where(scale > 0, diff / np.where(scale > 0, scale, 1.0), np.where(diff > 0, np.inf, 0.0))
+    return diff, scale, rel
+
+
+@dataclass(frozen=True)
+class CoulombCheck:
+    """How MuJoCo's soft Coulomb differs from ``tau_c sgn(qd)``, per joint.
+
+    Attributes:
+        max_abs_diff: largest ``|MuJoCo - Pinocchio|`` [N m] (at most ``2 tau_c``).
+        fraction: share of samples where they differ by more than 1e-9 N m.
+        outside_band: largest difference where MuJoCo's law is saturated and its sign
+            equals ``sgn(qd)`` [N m] (0: the difference is confined to the switching band).
+        model_residual: largest ``|MuJoCo - clip((qdd + B qd)/R, ±tau_c)|`` [N m] (rounding:
+            the soft-constraint law explains the difference completely).
+        lead_time: ``1/B`` [s], how early MuJoCo switches.
+        band: velocity half-width ``R tau_c / B`` [rad/s] of the linear ramp.
+    """
+
+    max_abs_diff: np.ndarray
+    fraction: np.ndarray
+    outside_band: np.ndarray
+    model_residual: np.ndarray
+    lead_time: np.ndarray
+    band: np.ndarray
+
+
+def coulomb_check(mj_parts: dict[str, Any], pin_coulomb: np.ndarray, qd: np.ndarray,
+                  qdd: np.ndarray, tau_c: np.ndarray) -> CoulombCheck:
+    """Quantify the Coulomb difference and check it against MuJoCo's soft law."""
+    soft: SoftCoulomb = mj_parts["soft"]
+    c = mj_parts["coulomb"]
+    d = np.abs(c - pin_coulomb)
+    nv = c.shape[1]
+    B = np.where(soft.B > 0, soft.B, np.inf)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = np.where(soft.R > 0, (qdd + B * qd) / np.where(soft.R > 0, soft.R, 1.0), 0.0)
+    saturated = (np.abs(x) >= tau_c) & (np.sign(x) == np.sign(qd)) & (qd != 0)
+    outside = np.array([np.max(d[saturated[:, j], j], initial=0.0) for j in range(nv)])
+    Bj = np.array([np.max(soft.B[:, j], initial=0.0) for j in range(nv)])
+    Rj = np.array([np.max(soft.R[:, j], initial=0.0) for j in range(nv)])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lead = np.where(Bj > 0, 1.0 / np.where(Bj > 0, Bj, 1.0), 0.0)
+        band = np.where(Bj > 0, Rj * tau_c / np.where(Bj > 0, Bj, 1.0), 0.0)
+    return CoulombCheck(
+        max_abs_diff=np.max(d, axis=0), fraction=np.mean(d > 1e-9, axis=0),
+        outside_band=outside, model_residual=np.max(np.abs(c - soft.predicted), axis=0),
+        lead_time=lead, band=band)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """MuJoCo against Pinocchio for one model along the paper's swing.
+
+    Attributes:
+        name: model name.
+        joints: joint names (Pinocchio order).
+        table: one row per ``(omega, part, joint)`` with ``max_abs_diff`` [N m], ``scale``
+            (largest ``|part|`` [N m]) and ``rel`` = max_abs_diff / scale.
+        coulomb: per-frequency :class:`CoulombCheck`.
+        read_damping_agrees, read_friction_agrees: MuJoCo read the URDF's ``<dynamics>``
+            as Pinocchio did.
+        kinematic_error: largest body-position difference [m] between the engines.
+        tau_c: Coulomb torque per joint [N m].
+        mujoco_warnings: MuJoCo's compile warnings for this URDF.
+    """
+
+    name: str
+    joints: tuple[str, ...]
+    table: pd.DataFrame
+    coulomb: dict[float, CoulombCheck]
+    read_damping_agrees: bool
+    read_friction_agrees: bool
+    kinematic_error: float
+    tau_c: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    mujoco_warnings: tuple[str, ...] = ()
+
+    def summary(self) -> pd.DataFrame:
+        """Largest difference per part and joint over all frequencies (wide: one row per part)."""
+        import pandas as pd
+
+        g = self.table.groupby(["part", "joint"], sort=False)
+        agg = g.agg(max_abs_diff=("max_abs_diff", "max"), rel=("rel", "max")).reset_index()
+        rows = []
+        for part in ALL_PARTS:
+            sub = agg[agg["part"] == part]
+            if sub.empty:
+                continue
+            row: dict[str, Any] = {"part": part, "exact": part in EXACT_PARTS}
+            for _, r in sub.iterrows():
+                row[f"abs_{r['joint']}"] = r["max_abs_diff"]
+                row[f"rel_{r['joint']}"] = r["rel"]
+            rows.append(row)
+        return pd.DataFrame(rows)
+
+    def max_exact_rel(self) -> float:
+        """Largest relative difference of the :data:`EXACT_PARTS` (the pass/fail figure)."""
+        t = self.table
+        return float(t.loc[t["part"].isin(EXACT_PARTS), "rel"].max())
+
+    def passed(self, tol: float = DEFAULT_TOLERANCE) -> bool:
+        """Exact parts agree within ``tol`` relative and the URDF was read the same way."""
+        return self.max_exact_rel() <= tol and self.read_damping_agrees and self.read_friction_agrees
+
+    def by_frequency(self) -> pd.DataFrame:
+        """Per frequency and joint: largest relative difference of the exact parts, and the
+        Coulomb difference (max abs [N m] and share of samples touched)."""
+        import pandas as pd
+
+        t = self.table
+        rows = []
+        for w in sorted(t["omega"].unique()):
+            row: dict[str, Any] = {"omega": w}
+            sub = t[(t["omega"] == w) & t["part"].isin(EXACT_PARTS)]
+            for i, n in enumerate(self.joints):
+                row[f"exact_rel_{n}"] = float(sub.loc[sub["joint"] == n, "rel"].max())
+            c = self.coulomb[w]
+            for i, n in enumerate(self.joints):
+                row[f"coulomb_abs_{n}"] = float(c.max_abs_diff[i])
+                row[f"coulomb_share_{n}"] = float(c.fraction[i])
+            rows.append(row)
+        return pd.DataFrame(rows)
+
+    def coulomb_summary(self) -> dict[str, np.ndarray]:
+        """Coulomb figures aggregated over frequencies (max, except ``fraction``: mean)."""
+        cs = list(self.coulomb.values())
+        if not cs:
+            return {}
+        return {
+            "max_abs_diff": np.max([c.max_abs_diff for c in cs], axis=0),
+            "fraction": np.mean([c.fraction for c in cs], axis=0),
+            "outside_band": np.max([c.outside_band for c in cs], axis=0),
+            "model_residual": np.max([c.model_residual for c in cs], axis=0),
+            "lead_time": np.max([c.lead_time for c in cs], axis=0),
+            "band": np.max([c.band for c in cs], axis=0),
+        }
+
+    def to_markdown(self, tol: float = DEFAULT_TOLERANCE) -> str:
+        """A readable report: the per-part table and the Coulomb explanation."""
+        j = self.joints
+        lines = [(f"### {self.name}: MuJoCo `mj_inverse` vs Pinocchio "
+                 f"({'PASS' if self.passed(tol) else 'FAIL'} at {tol:g} relative)"), ""]
+        omegas = sorted(self.table["omega"].unique())
+        lines.append("Paper's swing at omega = " + ", ".join(f"{w:g}" for w in omegas)
+                     + " rad/s; largest difference over all samples and frequencies.")
+        lines.append("")
+        head = "| part | " + " | ".join(f"{n} max abs [N m] | {n} rel" for n in j) + " |"
+        lines += [head, "|" + "---|" * (1 + 2 * len(j))]
+        s = self.summary()
+        for _, r in s.iterrows():
+            cells = []
+            for n in j:
+                cells.append(f"{r[f'abs_{n}']:.3g}")
+                cells.append(f"{r[f'rel_{n}']:.3g}")
+            tag = "" if r["exact"] else " (soft in MuJoCo)"
+            lines.append(f"| {r['part']}{tag} | " + " | ".join(cells) + " |")
+        lines.append("")
+        lines.append("Per frequency (exact parts: largest relative difference of inertial, armature, "
+                     "Coriolis, gravity, viscous and their sum; Coulomb: max |diff| [N m] and share of "
+                     "samples that differ):")
+        lines.append("")
+        bf = self.by_frequency()
+        head = ("| omega [rad/s] | " + " | ".join(f"{n} exact rel" for n in j) + " | "
+                + " | ".join(f"{n} Coulomb [N m] (share)" for n in j) + " |")
+        lines += [head, "|" + "---|" * (1 + 2 * len(j))]
+        for _, r in bf.iterrows():
+            cells = [f"{r[f'exact_rel_{n}']:.2g}" for n in j]
+            cells += [f"{r[f'coulomb_abs_{n}']:.3g} ({100 * r[f'coulomb_share_{n}']:.1f}%)" for n in j]
+            lines.append(f"| {r['omega']:g} | " + " | ".join(cells) + " |")
+        lines.append("")
+        lines.append(f"URDF `<dynamics>` read identically by both engines: damping "
+                     f"{'yes' if self.read_damping_agrees else 'NO'}, friction "
+                     f"{'yes' if self.read_friction_agrees else 'NO'}; bodies coincide to "
+                     f"{self.kinematic_error:.2g} m (same joint order and signs).")
+        for w in self.mujoco_warnings:
+            lines.append(f"MuJoCo compile warning: {w}.")
+        cs = self.coulomb_summary()
+        if cs and np.any(self.tau_c > 0):
+            lines.append("")
+            lines.append("Coulomb: MuJoCo's `frictionloss` is a soft constraint, "
+                         "`clip((qdd + B qd)/R, -tau_c, tau_c)`, not `tau_c sgn(qd)`; it switches "
+                         "about 1/B early and ramps over a velocity band, so the difference "
+                         "(up to 2 tau_c) sits at the samples next to each velocity reversal.")
+            for i, n in enumerate(j):
+                if self.tau_c[i] <= 0:
+                    continue
+                lines.append(
+                    f"- {n}: tau_c = {self.tau_c[i]:.4g} N m; max |diff| {cs['max_abs_diff'][i]:.3g} N m on "
+                    f"{100 * cs['fraction'][i]:.1f}% of samples; outside the switching band "
+                    f"{cs['outside_band'][i]:.2g} N m; lead 1/B = {1e3 * cs['lead_time'][i]:.3g} ms, "
+                    f"ramp half-width R tau_c/B = {cs['band'][i]:.3g} rad/s; MuJoCo vs the soft law "
+                    f"{cs['model_residual'][i]:.2g} N m.")
+        return "\n".join(lines)
+
+
+def compare_samples(leg: LegModel, samples, ml: MujocoLeg | None = None) -> tuple[dict, dict]:
+    """MuJoCo and Pinocchio parts at the same joint states (``samples.q, .qd, .qdd``).
+
+    Returns:
+        ``(mujoco_parts, pinocchio_parts)``.
+    """
+    ml = ml or mujoco_leg(leg)
+    return mujoco_parts(ml, samples.q, samples.qd, samples.qdd), pinocchio_parts(leg, samples)
+
+
+def compare_swing(leg: LegModel, omegas=DEFAULT_OMEGAS, n: int = 256, *, trajectory=None,
+                  solref=None, solimp=None) -> Comparison:
+    """Compare the engines part by part along the paper's swing at several frequencies.
+
+    Args:
+        leg: the model (any 2-joint URDF loaded by :func:`exopin.leg.model.load_model`).
+        omegas: swing frequencies [rad/s].
+        n: samples per period.
+        trajectory: a trajectory with ``sample(omega, n)`` (default the paper's swing).
+        solref, solimp: MuJoCo friction-loss constraint parameters (see :func:`mujoco_leg`).
+
+    Returns:
+        a :class:`Comparison`.
+    """
+    import pandas as pd
+
+    from exopin.dynamics.trajectory import PaperSwing, check_omega, check_samples
+
+    leg.require_leg()
+    n = check_samples(n)
+    omegas = [check_omega(w, param="omega") for w in omegas]
+    if not omegas:
+        raise ValidationError("omega: give at least one frequency in (0, 10000] rad/s")
+    traj = trajectory if trajectory is not None else PaperSwing()
+    ml = mujoco_leg(leg, solref=solref, solimp=solimp)
+    rows = []
+    checks: dict[float, CoulombCheck] = {}
+    joints = leg.joint_names
+    tau_c = leg.coulomb
+    for w in omegas:
+        s = traj.sample(w, n)
+        mjp, pp = compare_samples(leg, s, ml)
+        floor = SCALE_FLOOR * np.max(np.abs(pp["rigid_total"]), axis=0)
+        for part in ALL_PARTS:
+            diff, scale, rel = relative_difference(mjp[part], pp[part], floor=floor)
+            for i, jn in enumerate(joints):
+                rows.append({"model": leg.name, "omega": w, "part": part, "joint": jn,
+                             "max_abs_diff": float(diff[i]), "scale": float(scale[i]),
+                             "rel": float(rel[i])})
+        checks[w] = coulomb_check(mjp, pp["coulomb"], s.qd, s.qdd, tau_c)
+    table = pd.DataFrame(rows)
+    agrees_d = bool(np.allclose(ml.read_damping, leg.viscous, rtol=1e-12, atol=0))
+    agrees_f = bool(np.allclose(ml.read_frictionloss, leg.coulomb, rtol=1e-12, atol=0))
+    return Comparison(leg.name, tuple(joints), table, checks, agrees_d, agrees_f,
+                      ml.kinematic_error, np.asarray(tau_c, dtype=float), ml.warnings)
+
+
+def reference_urdf_path(name: str = REFERENCE_ROBOT) -> Path:
+    """Path of an example-robot-data URDF (default ``double_pendulum_simple``).
+
+    Raises:
+        ValidationError: if example-robot-data does not know the robot.
+    """
+    try:
+        from example_robot_data.robots_loader import ROBOTS
+    except ImportError:
+        raise ValidationError("validate: the reference robot needs example-robot-data") from None
+    if name not in ROBOTS:
+        raise ValidationError(f"reference: unknown example-robot-data robot {name!r}")
+    loader = ROBOTS[name]
+    path = None
+    try:  # from the loader's class attributes, without building the robot
+        from example_robot_data import getModelPath
+
+        rel = os.path.join(loader.path, loader.urdf_subpath, loader.urdf_filename)
+        path = Path(getModelPath(rel)) / rel
+    except (ImportError, AttributeError, OSError, TypeError, ValueError, RuntimeError):
+        path = None
+    if path is None or not path.is_file():
+        path = Path(loader(verbose=False).df_path)
+    return Path(os.path.realpath(path))
+
+
+def reference_leg(name: str = REFERENCE_ROBOT) -> LegModel:
+    """The example-robot-data reference model through :func:`exopin.leg.model.load_model`."""
+    return load_model(reference_urdf_path(name), name=name)
+
+
+def validate(source=None, omegas=DEFAULT_OMEGAS, n: int = 256, *, reference: bool = True,
+             solref=None, solimp=None) -> list[Comparison]:
+    """``exopin validate``: the leg (URDF path, text, design or LegModel) and the reference robot.
+
+    Args:
+        source: a URDF path or text, a :class:`~exopin.leg.design.LegDesign`, a
+            :class:`~exopin.leg.model.LegModel`, or None for the standard ExoRoboWalker.
+        omegas: swing frequencies [rad/s].
+        n: samples per period.
+        reference: also run ``double_pendulum_simple`` from example-robot-data.
+        solref, solimp: MuJoCo friction-loss constraint parameters.
+
+    Returns:
+        one :class:`Comparison` per model.
+    """
+    from exopin.leg.design import EXOROBOWALKER
+
+    import_mujoco()
+    if isinstance(source, LegModel):
+        leg = source
+    else:
+        leg = load_model(EXOROBOWALKER if source is None else source)
+    out = [compare_swing(leg, omegas, n, solref=solref, solimp=solimp)]
+    if reference:
+        out.append(compare_swing(reference_leg(), omegas, n))
+    return out
+
+
+def report(comparisons: list[Comparison], tol: float = DEFAULT_TOLERANCE) -> str:
+    """Markdown of several comparisons."""
+    return "\n\n".join(c.to_markdown(tol) for c in comparisons) + "\n"

@@ -1,0 +1,1 @@
+"""Dynamics: trajectories, inverse dynamics (reference RNEA, regressor, parallel), linearisation, free swing."""

@@ -1,0 +1,125 @@
+r"""Driving torques: Pinocchio's RNEA with armature, plus the friction add-on.
+
+Eq. 3 of the paper,
+
+.. math::
+
+    \tau = \underbrace{M(q)\ddot q}_{\text{inertial, incl. } J_e}
+         + \underbrace{C(q,\dot q)\dot q}_{\text{Coriolis/centrifugal}}
+         + \underbrace{G(q)}_{\text{gravity}}
+         + \underbrace{b\,\dot q}_{\text{viscous}}
+         + \underbrace{\tau_c\,\mathrm{sgn}(\dot q)}_{\text{Coulomb}},
+
+is evaluated here sample by sample: ``pinocchio.rnea(q, qd, qdd)`` with
+``model.armature = Je`` gives the first three terms, the friction of eq. 2
+is added per joint. The ideal reference of eq. 14 is the same RNEA with
+``Je = 0`` and no friction. This module is the *reference path*;
+:mod:`exopin.dynamics.regressor` gives the same numbers much faster.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from exopin.exceptions import TrajectoryError
+from exopin.leg.friction import friction_torque
+from exopin.leg.model import LegModel
+from exopin.dynamics.trajectory import Samples
+
+PARTS = ("inertial", "coriolis", "gravity", "viscous", "coulomb")
+
+
+@dataclass(frozen=True)
+class Torques:
+    """Joint torques over one period, with their parts (each array (n, nv), N m).
+
+    Attributes:
+        samples: the joint states they were computed for.
+        inertial: ``M(q) qdd`` including the armature ``Je qdd``.
+        coriolis: ``C(q, qd) qd``.
+        gravity: ``G(q)``.
+        viscous: ``b qd``.
+        coulomb: ``tau_c sgn(qd)``.
+        ideal: ``tau_hat`` of eq. 14 (Je = 0, no friction).
+    """
+
+    samples: Samples
+    inertial: np.ndarray
+    coriolis: np.ndarray
+    gravity: np.ndarray
+    viscous: np.ndarray
+    coulomb: np.ndarray
+    ideal: np.ndarray
+
+    @property
+    def total(self) -> np.ndarray:
+        """Driving torque tau of eq. 3 [N m]."""
+        return self.inertial + self.coriolis + self.gravity + self.viscous + self.coulomb
+
+    @property
+    def friction(self) -> np.ndarray:
+        """Friction torque of eq. 13 [N m]."""
+        return self.viscous + self.coulomb
+
+    @property
+    def power(self) -> np.ndarray:
+        """Mechanical power ``P = tau * qd`` [W]."""
+        return self.total * self.samples.qd
+
+    @property
+    def ideal_power(self) -> np.ndarray:
+        """Mechanical power of the ideal reference [W]."""
+        return self.ideal * self.samples.qd
+
+    def part(self, name: str) -> np.ndarray:
+        """One part by name (one of :data:`PARTS`, ``"total"`` or ``"ideal"``)."""
+        return getattr(self, name)
+
+
+def _check_shape(leg: LegModel, s: Samples) -> None:
+    if s.q.ndim != 2 or s.q.shape[1] != leg.nv:
+        raise TrajectoryError(
+            f"trajectory: drives {s.q.shape[-1]} joints but {leg.name or 'the model'} has {leg.nv}"
+        )
+
+
+def inverse_dynamics(leg: LegModel, samples: Samples) -> Torques:
+    """Torques by plain per-sample RNEA (the reference path).
+
+    Args:
+        leg: the model (armature = Je, friction coefficients).
+        samples: joint states (n, nv).
+
+    Returns:
+        :class:`Torques` with the parts of eq. 3 and the ideal reference.
+    """
+    _check_shape(leg, samples)
+    model = leg.model
+    data = model.createData()
+    n, nv = samples.q.shape
+    je = np.asarray(model.armature, dtype=float)
+    zero = np.zeros(nv)
+    rnea_full = np.empty((n, nv))
+    nle = np.empty((n, nv))
+    grav = np.empty((n, nv))
+    for k in range(n):
+        q, qd, qdd = samples.q[k], samples.qd[k], samples.qdd[k]
+        rnea_full[k] = pin.rnea(model, data, q, qd, qdd)
+        nle[k] = pin.rnea(model, data, q, qd, zero)
+        grav[k] = pin.computeGeneralizedGravity(model, data, q)
+    inertial = rnea_full - nle
+    coriolis = nle - grav
+    viscous = friction_torque(samples.qd, 0.0, leg.viscous)
+    coulomb = friction_torque(samples.qd, leg.coulomb, 0.0)
+    ideal = rnea_full - je * samples.qdd
+    return Torques(samples, inertial, coriolis, grav, viscous, coulomb, ideal)
+
+
+def mass_matrix(leg: LegModel, q) -> np.ndarray:
+    """Joint-space mass matrix M(q) including the armature (eq. 10)."""
+    data = leg.model.createData()
+    M = pin.crba(leg.model, data, np.asarray(q, dtype=float))
+    return np.triu(M) + np.triu(M, 1).T

@@ -1,0 +1,471 @@
+r"""Batched inverse dynamics through the joint-torque regressor.
+
+Inverse dynamics is linear in the dynamic parameters :math:`\pi` (10 per
+body: mass, first moments, rotational inertia), the armature :math:`J_e`
+and the friction coefficients:
+
+.. math:: \tau = Y(q,\dot q,\ddot q)\,\pi + J_e \ddot q + \tau_c\,\mathrm{sgn}(\dot q) + b\,\dot q .
+
+Along a phase-periodic trajectory (:mod:`exopin.dynamics.trajectory`) the joint state
+at frequency :math:`\omega` is :math:`(q_k, \omega s_{1,k}, \omega^2 s_{2,k})`
+and the regressor splits exactly as
+
+.. math:: Y(q_k, \omega s_1, \omega^2 s_2) = \omega^2\,[Y_M + Y_C]_k + [Y_G]_k,
+
+with :math:`Y_G = Y(q,0,0)`, :math:`Y_M = Y(q,0,s_2) - Y_G` (inertial) and
+:math:`Y_C = Y(q,s_1,0) - Y_G` (Coriolis/centrifugal). Pinocchio's
+``computeJointTorqueRegressor`` is therefore called three times per phase
+sample, once per kinematics, and every frequency and every mass / Je /
+friction variant follows from one tensor product, evaluated in chunks to
+bound memory. The per-sample RNEA of :mod:`exopin.dynamics.inverse` is the reference;
+the two agree to rounding (tests check 1e-9 relative).
+"""
+
+from __future__ import annotations
+
+import os
+from collections import OrderedDict
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+
+import numpy as np
+import pinocchio as pin
+
+from exopin.leg.design import EXOROBOWALKER, LegDesign
+from exopin.leg.model import LegModel, load_model
+from exopin.dynamics.trajectory import PhaseSamples
+
+CHUNK_ELEMENTS = 4_000_000
+"""Largest (designs x frequencies x samples x joints) block evaluated at once."""
+METRIC_BLOCK = 1 << 17
+"""Largest torque block (elements) :meth:`Basis.metric_chunks` holds at once: 1 MiB, so the
+passes of the metric kernel over one block stay in the L2 cache."""
+METRIC_GROUP = 512
+"""Variants whose unit-frequency parts :meth:`Basis.metric_chunks` holds at once."""
+METRIC_THREADS: int | None = 1
+"""Threads of :meth:`Basis.metric_chunks` (None: the CPUs this process may use, at most 4).
+One by default: on the shared 2-core benchmark machine the threaded kernel was slower
+(tools/bench.py reports both)."""
+BASIS_CACHE_SIZE = 64
+"""Regressor bases :meth:`Basis.for_design` keeps (least recently used dropped)."""
+BASIS_CACHE_MAX_ELEMENTS = 1_000_000
+"""Larger bases (samples x joints x parameters x 3) are not cached."""
+_BASIS_CACHE: OrderedDict = OrderedDict()
+
+
+@dataclass(frozen=True)
+class Params:
+    """Dynamic parameters of variants on one kinematics (leading axis: variants).
+
+    Attributes:
+        inertial: body parameters, shape (D, 10*nbodies), Pinocchio's ordering
+            ``[m, mc_x, mc_y, mc_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz]`` per body.
+        armature: Je per joint, (D, nv).
+        coulomb: tau_c per joint, (D, nv).
+        viscous: b per joint, (D, nv).
+    """
+
+    inertial: np.ndarray
+    armature: np.ndarray
+    coulomb: np.ndarray
+    viscous: np.ndarray
+
+    @property
+    def count(self) -> int:
+        """Number of variants D."""
+        return self.inertial.shape[0]
+
+    @staticmethod
+    def stack(items: list[Params]) -> Params:
+        """Concatenate variants."""
+        return Params(*(np.concatenate([getattr(p, f) for p in items], axis=0)
+                        for f in ("inertial", "armature", "coulomb", "viscous")))
+
+
+def _metric_threads(threads: int | None) -> int:
+    if threads is None:
+        threads = METRIC_THREADS
+    if threads is None:
+        try:
+            threads = len(os.sched_getaffinity(0))
+        except (AttributeError, OSError):  # pragma: no cover - non-Linux
+            threads = os.cpu_count() or 1
+        threads = min(4, threads)
+    return max(1, int(threads))
+
+
+def model_params(leg: LegModel) -> Params:
+    """The parameters of a loaded model (one variant)."""
+    m = leg.model
+    pi = np.concatenate([m.inertias[j].toDynamicParameters() for j in range(1, m.njoints)])
+    return Params(pi[None], leg.armature[None], leg.coulomb[None], leg.viscous[None])
+
+
+def design_params(design: LegDesign) -> Params:
+    """The parameters of a design, for the kinematics of its lengths.
+
+    Body 1 (thigh) carries the knee actuator's point mass at ``(0, 0, -l1)``,
+    body 2 (shank) the ankle actuator's at ``(0, 0, -l2)``, as in the URDF
+    template; :class:`Basis` checks this against the loaded model.
+    """
+    pis = []
+    for mass, length in ((design.m1, design.thigh), (design.m2, design.shank)):
+        inertia = pin.Inertia(mass, np.array([0.0, 0.0, -length]), np.zeros((3, 3)))
+        pis.append(inertia.toDynamicParameters())
+    return Params(np.concatenate(pis)[None], np.array([design.je]),
+                  np.array([design.coulomb]), np.array([design.viscous]))
+
+
+@lru_cache(maxsize=8)
+def _template_leg(gravity: float) -> LegModel:
+    """The standard design's URDF loaded once per gravity, and checked against design_params."""
+    base = replace(EXOROBOWALKER, gravity=gravity)
+    leg = load_model(base)
+    if not np.allclose(model_params(leg).inertial, design_params(base).inertial, rtol=1e-13, atol=1e-13):
+        raise AssertionError("URDF template and engine.design_params disagree on body parameters")
+    return leg
+
+
+def kinematic_model(design: LegDesign) -> LegModel:
+    """A model with the design's kinematics, without rendering its URDF.
+
+    Rendering through xacro costs ~10 ms per design; the template's model is
+    loaded once and only the knee joint placement (the thigh length) and the
+    body inertias (:func:`design_params`) change. The armature and friction
+    are the design's. Tests check this against the design's own URDF.
+    """
+    tpl = _template_leg(design.gravity)
+    m = tpl.model.copy()
+    knee = m.getJointId("knee")
+    m.jointPlacements[knee] = pin.SE3(np.eye(3), np.array([0.0, 0.0, -design.thigh]))
+    p = design_params(design)
+    for j in range(1, m.njoints):
+        m.inertias[j] = pin.Inertia.FromDynamicParameters(p.inertial[0, 10 * (j - 1):10 * j])
+    m.armature[:] = p.armature[0]
+    m.friction[:] = p.coulomb[0]
+    m.damping[:] = p.viscous[0]
+    return LegModel(m, tpl.urdf, design.name, design, tpl.joint_names, np.array([a.ratio for a in design.joints]))
+
+
+def kinematics_key(design: LegDesign) -> tuple[float, float, float]:
+    """Designs with equal keys share a regressor basis."""
+    return (design.thigh, design.shank, design.gravity)
+
+
+@dataclass(frozen=True)
+class Batch:
+    """Torques of D variants at W frequencies over n samples, (D, W, n, nv) arrays."""
+
+    omegas: np.ndarray
+    total: np.ndarray
+    ideal: np.ndarray
+    qd: np.ndarray
+
+
+@dataclass
+class Basis:
+    """Regressor basis of one kinematics along one phase-sampled trajectory.
+
+    Attributes:
+        leg: the model giving the kinematics.
+        phase: the trajectory's phase samples.
+        ym, yc, yg: inertial, Coriolis and gravity regressors, (n, nv, p).
+    """
+
+    leg: LegModel
+    phase: PhaseSamples
+    ym: np.ndarray = field(init=False)
+    yc: np.ndarray = field(init=False)
+    yg: np.ndarray = field(init=False)
+
+    def __post_init__(self) -> None:
+        model = self.leg.model
+        data = model.createData()
+        q, s1, s2 = self.phase.q, self.phase.s1, self.phase.s2
+        n, nv = q.shape
+        p = 10 * (model.njoints - 1)
+        zero = np.zeros(nv)
+        ym = np.empty((n, nv, p))
+        yc = np.empty((n, nv, p))
+        yg = np.empty((n, nv, p))
+        reg = pin.computeJointTorqueRegressor
+        for k in range(n):
+            yg[k] = reg(model, data, q[k], zero, zero)
+            ym[k] = reg(model, data, q[k], zero, s2[k])
+            yc[k] = reg(model, data, q[k], s1[k], zero)
+        ym -= yg
+        yc -= yg
+        self.ym, self.yc, self.yg = ym, yc, yg
+
+    @classmethod
+    def for_design(cls, design: LegDesign, phase: PhaseSamples) -> Basis:
+        """Basis for a design's kinematics (see :func:`kinematic_model`).
+
+        The regressors depend only on the kinematics and the phase samples, so
+        they are cached (:data:`BASIS_CACHE_SIZE` entries, small bases only) and
+        shared, read-only, by every design with the same :func:`kinematics_key`
+        along the same samples; ``leg`` is always the design's own model.
+        """
+        leg = kinematic_model(design)
+        n, nv = phase.q.shape
+        if n * nv * 10 * (leg.model.njoints - 1) * 3 > BASIS_CACHE_MAX_ELEMENTS:
+            return cls(leg, phase)
+        key = (kinematics_key(design), phase.q.shape, hash(phase.q.tobytes()), hash(phase.s1.tobytes()),
+               hash(phase.s2.tobytes()))
+        hit = _BASIS_CACHE.get(key)
+        if hit is not None and all(np.array_equal(a, b) for a, b in zip(hit[0], (phase.q, phase.s1, phase.s2))):
+            _BASIS_CACHE.move_to_end(key)
+            basis = cls.__new__(cls)
+            basis.leg, basis.phase = leg, phase
+            basis.ym, basis.yc, basis.yg = hit[1]
+            return basis
+        basis = cls(leg, phase)
+        for a in (basis.ym, basis.yc, basis.yg):
+            a.setflags(write=False)
+        _BASIS_CACHE[key] = ((phase.q.copy(), phase.s1.copy(), phase.s2.copy()), (basis.ym, basis.yc, basis.yg))
+        while len(_BASIS_CACHE) > BASIS_CACHE_SIZE:
+            _BASIS_CACHE.popitem(last=False)
+        return basis
+
+    def parts(self, params: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per-variant unit-frequency inertial, Coriolis and gravity torques, each (D, n, nv)."""
+        pi = params.inertial
+        inertial = np.einsum("knp,dp->dkn", self.ym, pi) + params.armature[:, None, :] * self.phase.s2
+        coriolis = np.einsum("knp,dp->dkn", self.yc, pi)
+        gravity = np.einsum("knp,dp->dkn", self.yg, pi)
+        return inertial, coriolis, gravity
+
+    def evaluate(self, params: Params, omegas) -> Batch:
+        """Total and ideal torques of every variant at every frequency (no chunking)."""
+        w = np.asarray(omegas, dtype=float)
+        inertial, coriolis, gravity = self.parts(params)
+        return evaluate_parts(self.phase, params, inertial, coriolis, gravity, w)
+
+    def chunks(self, params: Params, omegas, max_elements: int = CHUNK_ELEMENTS):
+        """Yield ``(slice, Batch)`` over variants so each block has at most ``max_elements``."""
+        w = np.asarray(omegas, dtype=float)
+        n, nv = self.phase.q.shape
+        per_variant = max(1, len(w) * n * nv)
+        step = max(1, max_elements // per_variant)
+        for start in range(0, params.count, step):
+            sl = slice(start, min(start + step, params.count))
+            sub = Params(params.inertial[sl], params.armature[sl], params.coulomb[sl], params.viscous[sl])
+            yield sl, self.evaluate(sub, w)
+
+    def metric_chunks(self, params: Params, omegas, *, block: int = METRIC_BLOCK,
+                      group: int = METRIC_GROUP, threads: int | None = None):
+        r"""Yield ``(slice, metrics)``: every :data:`~exopin.analysis.metrics.METRICS` of a group of variants.
+
+        The fast path of :func:`exopin.analysis.sweep.evaluate`; the same numbers as
+        ``period_metrics`` of :meth:`chunks` (to rounding) without materialising
+        the (D, W, n, nv) torques. Per variant the unit-frequency terms are
+        stacked, joint-major, as :math:`X = [A, B, C]` with
+        :math:`A = (Y_M + Y_C)\pi + J_e s_2`, :math:`B = b\,s_1`,
+        :math:`C = Y_G\pi + \tau_c\,\mathrm{sgn}(s_1)`, so that
+        :math:`\tau(\omega) = [\omega^2, \omega, 1]\,X` is one matrix product per
+        block of at most ``block`` elements (cache-sized); the period statistics
+        are reductions over the contiguous sample axis, and the power uses
+        :math:`P = \omega\,(\tau s_1)`. The ideal reference (Je = 0, no friction)
+        depends only on the body parameters, so it is computed once per distinct
+        row of ``params.inertial`` in the group (a design map of ratios x masses
+        has as many ideal pendulums as masses).
+
+        Blocks are spread over ``threads`` threads (default :data:`METRIC_THREADS`; None:
+        the CPUs this process may use, at most 4) when there are enough of them.
+
+        Yields:
+            ``(slice, dict)``: the variants' slice of ``params`` and metric -> (d, W, nv).
+        """
+        from exopin.analysis.metrics import METRICS
+
+        nthreads = _metric_threads(threads)
+
+        w = np.asarray(omegas, dtype=float)
+        ph = self.phase
+        n, nv = ph.q.shape
+        W, per_w = len(w), n * nv
+        p = self.ym.shape[2]
+        ymc = np.ascontiguousarray((self.ym + self.yc).transpose(2, 1, 0).reshape(p, per_w))
+        yg = np.ascontiguousarray(self.yg.transpose(2, 1, 0).reshape(p, per_w))
+        s1 = np.ascontiguousarray(ph.s1.T)  # (nv, n)
+        s2 = np.ascontiguousarray(ph.s2.T).reshape(per_w)
+        sgn = np.sign(s1).reshape(per_w)
+        vand = np.stack([w * w, w, np.ones_like(w)], axis=1)  # (W, 3): tau = [w^2, w, 1] X
+        vand_ideal = np.ascontiguousarray(vand[:, [0, 2]])
+        if W * per_w <= block:
+            wstep, dstep = W, max(1, block // (W * per_w))
+        else:
+            wstep, dstep = max(1, block // per_w), 1
+        wv = w[None, :, None]
+
+        def blocks(count):
+            for d0 in range(0, count, dstep):
+                for w0 in range(0, W, wstep):
+                    yield slice(d0, min(d0 + dstep, count)), slice(w0, min(w0 + wstep, W))
+
+        for start in range(0, params.count, group):
+            sl = slice(start, min(start + group, params.count))
+            pi = params.inertial[sl]
+            d = pi.shape[0]
+            dyn = pi @ ymc  # (d, nv*n), joint-major
+            grav = pi @ yg
+            # ideal pendulum of each distinct body-parameter row
+            if d == 1:
+                uniq, inv = pi, np.zeros(1, dtype=int)
+            else:
+                uniq, inv = np.unique(pi, axis=0, return_inverse=True)
+                inv = np.asarray(inv).reshape(-1)
+            xi = np.stack([uniq @ ymc, uniq @ yg], axis=1)  # (u, 2, nv*n)
+            ideal_p2p = np.empty((len(uniq), W, nv))
+            for ds, ws in blocks(len(uniq)):
+                t = np.matmul(vand_ideal[ws], xi[ds]).reshape(ds.stop - ds.start, -1, nv, n)
+                ideal_p2p[ds, ws] = t.max(axis=-1) - t.min(axis=-1)
+            arm = np.repeat(params.armature[sl], n, axis=1)  # joint-major, like dyn
+            x = np.stack([dyn + arm * s2,
+                          np.repeat(params.viscous[sl], n, axis=1) * s1.reshape(per_w),
+                          grav + np.repeat(params.coulomb[sl], n, axis=1) * sgn], axis=1)  # (d, 3, nv*n)
+            out = {m: np.empty((d, W, nv)) for m in METRICS}
+
+            def work(ds: slice, ws: slice, x=x, out=out, inv=inv, ideal_p2p=ideal_p2p) -> None:
+                t = np.matmul(vand[ws], x[ds]).reshape(ds.stop - ds.start, -1, nv, n)
+                reduce_block(t, s1, wv[:, ws], ideal_p2p[inv[ds], ws], out, ds, ws)
+
+            todo = list(blocks(d))
+            if nthreads > 1 and len(todo) >= 2 * nthreads:
+                # NumPy releases the GIL in the products and reductions; blocks write disjoint slices
+                with ThreadPoolExecutor(nthreads) as ex:
+                    for _ in ex.map(lambda b: work(*b), todo):
+                        pass
+            else:
+                for ds, ws in todo:
+                    work(ds, ws)
+            yield sl, out
+
+
+def reduce_block(t: np.ndarray, s1: np.ndarray, ww: np.ndarray, ideal_p2p: np.ndarray,
+                 out: dict[str, np.ndarray], ds: slice, ws: slice) -> None:
+    """Every metric of a torque block ``t`` (d, w, nv, n; overwritten) into ``out[m][ds, ws]``.
+
+    ``s1`` is dq/dphi (nv, n), so ``t * s1`` is the power divided by omega; ``ww``
+    the frequencies (1, w, 1); ``ideal_p2p`` the reference's p2p (d, w, nv).
+    """
+    n = t.shape[-1]
+    tmax, tmin = t.max(axis=-1), t.min(axis=-1)
+    tsq = np.einsum("...k,...k->...", t, t)
+    np.multiply(t, s1, out=t)  # P / omega
+    psum = t.sum(axis=-1)
+    psq = np.einsum("...k,...k->...", t, t)
+    np.abs(t, out=t)
+    pabs, ppeak = t.sum(axis=-1), t.max(axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out["magnitude_db"][ds, ws] = 20.0 * np.log10((tmax - tmin) / ideal_p2p)
+    out["torque_rms"][ds, ws] = np.sqrt(tsq / n)
+    out["torque_peak"][ds, ws] = np.maximum(tmax, -tmin)
+    out["torque_p2p"][ds, ws] = tmax - tmin
+    out["power_rms"][ds, ws] = ww * np.sqrt(psq / n)
+    out["power_peak"][ds, ws] = ww * ppeak
+    out["power_mean_abs"][ds, ws] = ww * (pabs / n)
+    out["power_mean"][ds, ws] = ww * (psum / n)
+
+
+def evaluate_parts(phase: PhaseSamples, params: Params, inertial, coriolis, gravity, w) -> Batch:
+    """Assemble torques at frequencies ``w`` from unit-frequency parts (D, n, nv)."""
+    w2 = (w * w)[None, :, None, None]
+    dyn = inertial + coriolis
+    sgn = np.sign(phase.s1)
+    qd = w[:, None, None] * phase.s1[None]  # (W, n, nv)
+    total = (w2 * dyn[:, None] + gravity[:, None]
+             + params.coulomb[:, None, None, :] * sgn
+             + params.viscous[:, None, None, :] * qd[None])
+    ideal_dyn = dyn - params.armature[:, None, :] * phase.s2
+    ideal = w2 * ideal_dyn[:, None] + gravity[:, None]
+    return Batch(w, total, ideal, np.broadcast_to(qd[None], total.shape))
+
+
+IDEAL_P2P = "ideal_p2p"
+"""Pseudo-metric of :class:`MetricCurve`: the ideal pendulum's peak-to-peak torque (eq. 18's denominator)."""
+
+
+class MetricCurve:
+    r"""One variant's metric as a function of frequency, for many cheap calls (minimum searches).
+
+    The unit-frequency terms are precomputed joint-major and stacked,
+    :math:`\tau(\omega) = [\omega^2, \omega, 1]\,[A; B; C]` and
+    :math:`\hat\tau(\omega) = [\omega^2, \omega, 1]\,[\hat A; 0; G]`
+    (:meth:`Basis.metric_chunks`), so a call is one small matrix product and a few
+    reductions over the contiguous sample axis. Same numbers as
+    ``period_metrics`` of :func:`evaluate_parts` to rounding.
+
+    Args:
+        basis: the variant's kinematics basis.
+        params: one variant (``params.count == 1``).
+        metric: one of :data:`~exopin.analysis.metrics.METRICS`, or :data:`IDEAL_P2P`.
+        reference: optional ``(basis, params)`` of the pendulum whose *ideal*
+            peak-to-peak torque ``magnitude_db`` divides by (default: the variant's own).
+    """
+
+    def __init__(self, basis: Basis, params: Params, metric: str, reference: tuple[Basis, Params] | None = None):
+        from exopin.exceptions import TrajectoryError
+        from exopin.analysis.metrics import METRICS
+
+        if params.count != 1:
+            raise ValueError("MetricCurve: params must hold one variant")
+        if metric not in METRICS and metric != IDEAL_P2P:
+            raise TrajectoryError(f"metric: must be one of {', '.join(METRICS + (IDEAL_P2P,))}, got {metric!r}")
+        self.metric = metric
+        self.n, self.nv = basis.phase.q.shape
+        total, ideal = self._terms(basis, params)
+        if metric == IDEAL_P2P:
+            self.x = ideal[None]
+        elif metric == "magnitude_db":
+            ref = self._terms(*reference)[1] if reference is not None else ideal
+            self.x = np.stack([total, ref])  # (2, 3, nv*n): the torque and the ideal it divides by
+        else:
+            self.x = total
+        self.s1 = np.ascontiguousarray(basis.phase.s1.T)
+
+    @staticmethod
+    def _terms(basis: Basis, params: Params) -> tuple[np.ndarray, np.ndarray]:
+        """``[A; B; C]`` and ``[A_ideal; 0; G]``, each (3, nv*n) joint-major."""
+        ph = basis.phase
+        pi = params.inertial[0]
+        dyn = ((basis.ym + basis.yc) @ pi).T  # (nv, n)
+        grav = (basis.yg @ pi).T
+        s1, s2 = ph.s1.T, ph.s2.T
+        arm, tc, b = (x[0][:, None] for x in (params.armature, params.coulomb, params.viscous))
+        total = np.stack([dyn + arm * s2, b * s1, grav + tc * np.sign(s1)]).reshape(3, -1)
+        ideal = np.stack([dyn, np.zeros_like(dyn), grav]).reshape(3, -1)
+        return np.ascontiguousarray(total), np.ascontiguousarray(ideal)
+
+    def __call__(self, omegas) -> np.ndarray:
+        """The metric at ``omegas`` [rad/s], shape (W, nv)."""
+        w = np.atleast_1d(np.asarray(omegas, dtype=float)).reshape(-1)
+        if len(w) == 1:  # the minimum search's case
+            x = float(w[0])
+            vand = np.array([[x * x, x, 1.0]])
+        else:
+            vand = np.empty((len(w), 3))  # [w^2, w, 1]
+            vand[:, 0], vand[:, 1], vand[:, 2] = w * w, w, 1.0
+        t = (vand @ self.x).reshape(self.x.shape[:-2] + (len(w), self.nv, self.n))
+        m, n = self.metric, self.n
+        if m == IDEAL_P2P:
+            return t[0].max(axis=-1) - t[0].min(axis=-1)
+        if m == "magnitude_db":
+            amp = t.max(axis=-1) - t.min(axis=-1)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return 20.0 * np.log10(amp[0] / amp[1])
+        if m == "torque_rms":
+            return np.sqrt(np.einsum("...k,...k->...", t, t) / n)
+        if m == "torque_peak":
+            return np.maximum(t.max(axis=-1), -t.min(axis=-1))
+        if m == "torque_p2p":
+            return t.max(axis=-1) - t.min(axis=-1)
+        p = t * (w[:, None, None] * self.s1)
+        if m == "power_rms":
+            return np.sqrt(np.einsum("...k,...k->...", p, p) / n)
+        if m == "power_peak":
+            return np.abs(p).max(axis=-1)
+        if m == "power_mean_abs":
+            return np.abs(p).mean(axis=-1)
+        return p.mean(axis=-1)  # power_mean

@@ -1,0 +1,345 @@
+r"""Design objects: actuators and legs as frozen dataclasses.
+
+A :class:`LegDesign` is everything the paper's model needs (Fig. 2): link
+lengths ``l1 = thigh``, ``l2 = shank``; point masses ``m1`` (the knee
+actuator, at the end of the thigh) and ``m2`` (the ankle actuator, at the end
+of the shank); per actuated joint the gear ratio ``N``, the reflected inertia
+``Je`` (eq. 1) and the friction law (eq. 2). The hip actuator sits on the fixed
+pelvis and adds nothing to the dynamics; its mass is kept for the URDF's
+visuals and for catalog selection.
+
+Reflected inertia, eq. 1:
+
+.. math:: J_e = (J_m + J_{HD} + J_F)\,N^2
+
+unless an actuator gives ``je`` directly (the paper varies Je independently of
+N in Figs. 5 and 10).
+
+Nothing here touches files or Pinocchio.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import asdict, dataclass, field, replace
+from typing import Any
+
+from exopin.exceptions import DesignError
+from exopin.leg.friction import CSD20, FrictionLaw
+
+J_MOTOR = 1.81e-5
+"""Motor rotor inertia J_m [kg m^2] (paper, Section II-B, from the motor catalog)."""
+J_HD = 9.00e-6
+"""Harmonic-drive inertia J_HD [kg m^2] (paper, Section II-B)."""
+J_FLANGE = 2.0e-6
+"""Gearbox adapter (flange) inertia J_F [kg m^2] (paper, Section II-B)."""
+GRAVITY = 9.81
+"""Gravitational acceleration [m/s^2]."""
+
+MAX_MASS = 1000.0
+MAX_LENGTH = 10.0
+MAX_RATIO = 10000.0
+MAX_INERTIA = 1000.0
+NAME_PATTERN = re.compile(r"^[A-Za-z][A-Za-z0-9_.-]{0,63}$")
+"""Names that may reach a URDF or a file name."""
+
+
+def check_name(value: str, *, param: str = "name") -> str:
+    """Validate a name that reaches a URDF or a file name.
+
+    Raises:
+        DesignError: unless ``value`` matches :data:`NAME_PATTERN`.
+    """
+    if not isinstance(value, str) or not NAME_PATTERN.match(value):
+        raise DesignError(
+            f"{param}: must be 1-64 characters from letters, digits, '_', '.', '-' "
+            f"starting with a letter, got {value!r}"
+        )
+    return value
+
+
+def check_number(value: Any, *, param: str, unit: str, low: float = 0.0, high: float,
+                 allow_zero: bool = False) -> float:
+    """Return ``value`` as a float if it is finite and in range.
+
+    The accepted range is ``(low, high]``, or ``[low, high]`` with ``allow_zero``.
+
+    Raises:
+        DesignError: naming ``param`` and the accepted range.
+    """
+    lo_bracket = "[" if allow_zero else "("
+    accepted = f"a finite number in {lo_bracket}{low:g}, {high:g}] {unit}".rstrip()
+    if isinstance(value, bool):
+        raise DesignError(f"{param}: must be {accepted}, got {value!r}")
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise DesignError(f"{param}: must be {accepted}, got {value!r}") from None
+    ok = math.isfinite(x) and x <= high and (x >= low if allow_zero else x > low)
+    if not ok:
+        raise DesignError(f"{param}: must be {accepted}, got {value!r}")
+    return x
+
+
+@dataclass(frozen=True)
+class Actuator:
+    """One actuator: motor + harmonic drive + flange (Fig. 2).
+
+    Attributes:
+        name: ``"hip"``, ``"knee"`` or ``"ankle"`` (used in URDF names and messages).
+        mass: actuator mass [kg], a point mass at its joint.
+        ratio: gear ratio N.
+        j_motor, j_hd, j_flange: rotor-side inertias [kg m^2] of eq. 1.
+        je: reflected inertia [kg m^2] given directly; overrides eq. 1 when set.
+        friction: apply the friction law (eq. 2) at this joint.
+        law: friction law of the gear family.
+    """
+
+    name: str = "knee"
+    mass: float = 1.0
+    ratio: float = 160.0
+    j_motor: float = J_MOTOR
+    j_hd: float = J_HD
+    j_flange: float = J_FLANGE
+    je: float | None = None
+    friction: bool = True
+    law: FrictionLaw = field(default=CSD20, compare=True)
+
+    def __post_init__(self) -> None:
+        check_name(self.name, param="actuator name")
+        p = self.name
+        set_ = object.__setattr__
+        set_(self, "mass", check_number(self.mass, param=f"{p}_mass", unit="kg", high=MAX_MASS))
+        ratio = check_number(self.ratio, param=f"{p}_ratio", unit="", high=MAX_RATIO)
+        set_(self, "ratio", self.law.check_ratio(ratio, param=f"{p}_ratio"))
+        for attr in ("j_motor", "j_hd", "j_flange"):
+            set_(self, attr, check_number(getattr(self, attr), param=f"{p}_{attr}", unit="kg m^2",
+                                          high=MAX_INERTIA, allow_zero=True))
+        if self.je is not None:
+            set_(self, "je", check_number(self.je, param=f"{p}_je", unit="kg m^2",
+                                          high=MAX_INERTIA, allow_zero=True))
+        if not isinstance(self.friction, bool):
+            raise DesignError(f"{p}_friction: must be true or false, got {self.friction!r}")
+        if self.friction:  # any law, not only eq. 2: friction must dissipate at this ratio
+            tc, b = self.law.coulomb(self.ratio), self.law.viscous(self.ratio)
+            if not (math.isfinite(tc) and tc >= 0 and math.isfinite(b) and b >= 0):
+                raise DesignError(f"{p}_ratio: friction law {self.law.name!r} gives tau_c = {tc:g} N m and "
+                                  f"b = {b:g} N m s/rad at N = {self.ratio:g}; both must be finite and >= 0")
+
+    @property
+    def rotor_inertia(self) -> float:
+        """Rotor-side inertia ``J_m + J_HD + J_F`` [kg m^2]."""
+        return self.j_motor + self.j_hd + self.j_flange
+
+    @property
+    def reflected_inertia(self) -> float:
+        """Joint-side reflected inertia Je [kg m^2]: ``je`` if given, else eq. 1."""
+        if self.je is not None:
+            return self.je
+        return self.rotor_inertia * self.ratio**2
+
+    @property
+    def coulomb(self) -> float:
+        """Coulomb friction ``tau_c(N)`` [N m] (0 with friction off)."""
+        return self.law.coulomb(self.ratio) if self.friction else 0.0
+
+    @property
+    def viscous(self) -> float:
+        """Viscous coefficient ``b(N)`` [N m s/rad] (0 with friction off)."""
+        return self.law.viscous(self.ratio) if self.friction else 0.0
+
+
+def _default(name: str, mass: float) -> Actuator:
+    return Actuator(name=name, mass=mass)
+
+
+@dataclass(frozen=True)
+class LegDesign:
+    """A planar two-link exoskeleton leg (the paper's double pendulum, Fig. 2).
+
+    Attributes:
+        thigh: thigh length l1 [m] (hip to knee).
+        shank: shank length l2 [m] (knee to ankle).
+        hip: actuator driving the hip joint (on the fixed pelvis).
+        knee: actuator driving the knee joint; its mass is m1.
+        ankle: actuator at the ankle; its mass is m2 (no joint in the planar model).
+        name: design name (robot name of the URDF, file stem).
+        gravity: gravitational acceleration [m/s^2].
+    """
+
+    thigh: float = 0.42
+    shank: float = 0.42
+    hip: Actuator = field(default_factory=lambda: _default("hip", 1.0))
+    knee: Actuator = field(default_factory=lambda: _default("knee", 1.0))
+    ankle: Actuator = field(default_factory=lambda: _default("ankle", 1.5))
+    name: str = "exorobowalker"
+    gravity: float = GRAVITY
+
+    def __post_init__(self) -> None:
+        check_name(self.name)
+        set_ = object.__setattr__
+        set_(self, "thigh", check_number(self.thigh, param="thigh", unit="m", high=MAX_LENGTH))
+        set_(self, "shank", check_number(self.shank, param="shank", unit="m", high=MAX_LENGTH))
+        set_(self, "gravity", check_number(self.gravity, param="gravity", unit="m/s^2",
+                                           high=1000.0, allow_zero=True))
+        for role in ("hip", "knee", "ankle"):
+            act = getattr(self, role)
+            if not isinstance(act, Actuator):
+                raise DesignError(f"{role}: must be an Actuator, got {type(act).__name__}")
+            if act.name != role:
+                set_(self, role, replace(act, name=role))
+
+    # -- the paper's symbols -------------------------------------------------
+    @property
+    def m1(self) -> float:
+        """Point mass at the knee, m1 = m_Knee [kg]."""
+        return self.knee.mass
+
+    @property
+    def m2(self) -> float:
+        """Point mass at the ankle, m2 = m_Ankle [kg]."""
+        return self.ankle.mass
+
+    @property
+    def joints(self) -> tuple[Actuator, Actuator]:
+        """The actuators of the two joints, (hip, knee)."""
+        return (self.hip, self.knee)
+
+    @property
+    def je(self) -> tuple[float, float]:
+        """Reflected inertias (Je1, Je2) [kg m^2]."""
+        return (self.hip.reflected_inertia, self.knee.reflected_inertia)
+
+    @property
+    def coulomb(self) -> tuple[float, float]:
+        """Coulomb torques (tau_c1, tau_c2) [N m]."""
+        return (self.hip.coulomb, self.knee.coulomb)
+
+    @property
+    def viscous(self) -> tuple[float, float]:
+        """Viscous coefficients (b1, b2) [N m s/rad]."""
+        return (self.hip.viscous, self.knee.viscous)
+
+    # -- variants the way the paper makes them --------------------------------
+    def renamed(self, name: str) -> LegDesign:
+        """The same design under another name."""
+        return replace(self, name=name)
+
+    def scaled(self, mass: float = 1.0, inertia: float = 1.0, *, thigh: float = 1.0,
+               shank: float = 1.0, length: float = 1.0) -> LegDesign:
+        """Scale masses, reflected inertias and lengths by factors.
+
+        ``inertia`` multiplies the current Je of hip and knee (and freezes it
+        as a directly-given ``je``); ``length`` multiplies both links.
+        Example: ``design.scaled(mass=2, inertia=2)`` is the yellow case of Fig. 10
+        (with ``with_ratio(50, keep_inertia=True)``).
+        """
+        for p, v in (("mass", mass), ("inertia", inertia), ("thigh", thigh), ("shank", shank),
+                     ("length", length)):
+            check_number(v, param=f"{p} scale", unit="", high=1e6, allow_zero=(p == "inertia"))
+
+        def act(a: Actuator, joint: bool) -> Actuator:
+            kw: dict[str, Any] = {"mass": a.mass * mass}
+            if joint and inertia != 1.0:
+                kw["je"] = a.reflected_inertia * inertia
+            return replace(a, **kw)
+
+        return replace(self, thigh=self.thigh * thigh * length, shank=self.shank * shank * length,
+                       hip=act(self.hip, True), knee=act(self.knee, True),
+                       ankle=act(self.ankle, False))
+
+    def with_ratio(self, ratio: float | None = None, *, hip: float | None = None,
+                   knee: float | None = None, keep_inertia: bool = False) -> LegDesign:
+        """Change the gear ratio N of hip and knee (``ratio``) or of one joint.
+
+        By default Je follows eq. 1 at the new N (Fig. 9); with
+        ``keep_inertia=True`` the current Je is kept (Fig. 10 keeps Je while
+        N changes the friction).
+        """
+        hip_n = hip if hip is not None else ratio
+        knee_n = knee if knee is not None else ratio
+
+        def act(a: Actuator, n: float | None) -> Actuator:
+            if n is None:
+                return a
+            je = a.reflected_inertia if keep_inertia else None
+            return replace(a, ratio=n, je=je)
+
+        # the ankle actuator has no joint in the planar model: its ratio is left as it is
+        return replace(self, hip=act(self.hip, hip_n), knee=act(self.knee, knee_n))
+
+    def with_inertia(self, je: float | None = None, *, hip: float | None = None,
+                     knee: float | None = None) -> LegDesign:
+        """Set the reflected inertia Je [kg m^2] directly (both joints or one)."""
+        hip_je = hip if hip is not None else je
+        knee_je = knee if knee is not None else je
+        return replace(
+            self,
+            hip=replace(self.hip, je=hip_je) if hip_je is not None else self.hip,
+            knee=replace(self.knee, je=knee_je) if knee_je is not None else self.knee,
+        )
+
+    def with_masses(self, *, hip: float | None = None, knee: float | None = None,
+                    ankle: float | None = None) -> LegDesign:
+        """Set actuator masses [kg]; ``knee`` is m1, ``ankle`` is m2."""
+        return replace(
+            self,
+            hip=replace(self.hip, mass=hip) if hip is not None else self.hip,
+            knee=replace(self.knee, mass=knee) if knee is not None else self.knee,
+            ankle=replace(self.ankle, mass=ankle) if ankle is not None else self.ankle,
+        )
+
+    def with_lengths(self, *, thigh: float | None = None, shank: float | None = None) -> LegDesign:
+        """Set link lengths [m]."""
+        return replace(self, thigh=self.thigh if thigh is None else thigh,
+                       shank=self.shank if shank is None else shank)
+
+    def without_friction(self) -> LegDesign:
+        """The same design with friction off at every joint (``tau_f = 0``)."""
+        return replace(self, hip=replace(self.hip, friction=False),
+                       knee=replace(self.knee, friction=False),
+                       ankle=replace(self.ankle, friction=False))
+
+    def without_inertia(self) -> LegDesign:
+        """The same design with ``Je = 0`` at both joints."""
+        return self.with_inertia(0.0)
+
+    def ideal(self) -> LegDesign:
+        """The ideal double pendulum of eqs. 14-17: same masses and lengths, Je = 0, no friction."""
+        return self.without_friction().without_inertia()
+
+    # -- records ---------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """A plain, JSON-ready record of the design (inverse of :meth:`from_dict`)."""
+        d = asdict(self)
+        for role in ("hip", "knee", "ankle"):
+            d[role]["law"] = asdict(getattr(self, role).law)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> LegDesign:
+        """Rebuild a design from :meth:`to_dict` output."""
+        kw = dict(d)
+        for role in ("hip", "knee", "ankle"):
+            a = dict(kw[role])
+            if isinstance(a.get("law"), dict):
+                a["law"] = FrictionLaw(**a["law"])
+            kw[role] = Actuator(**a)
+        return cls(**kw)
+
+    def summary(self) -> dict[str, float]:
+        """The paper's symbols of this design, for tables and reports."""
+        return {
+            "l1": self.thigh, "l2": self.shank, "m1": self.m1, "m2": self.m2,
+            "N_hip": self.hip.ratio, "N_knee": self.knee.ratio,
+            "Je_hip": self.je[0], "Je_knee": self.je[1],
+            "tau_c_hip": self.coulomb[0], "tau_c_knee": self.coulomb[1],
+            "b_hip": self.viscous[0], "b_knee": self.viscous[1],
+        }
+
+
+EXOROBOWALKER = LegDesign()
+"""The standard ExoRoboWalker of docs/conventions.md: l1 = l2 = 0.42 m, N = 160,
+Je from eq. 1 (0.74496 kg m^2), m_knee = 1.0 kg, m_ankle = 1.5 kg (masses
+fitted to the paper's Fig. 10 maxima; the paper does not state them)."""

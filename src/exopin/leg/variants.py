@@ -1,0 +1,175 @@
+"""Design variants from named parameters, and grids of them written as URDFs.
+
+One table, :data:`PARAMETERS`, maps every variant parameter (the CLI's
+design options, the keys of a variants TOML file) to its unit; one function,
+:func:`apply_params`, applies them to a design in a fixed order (lengths,
+masses, ratios, inertias, scales, switches) so the same parameters always
+give the same design.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import math
+import os
+import tomllib
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+from tqdm.auto import tqdm
+
+from exopin.leg.design import EXOROBOWALKER, LegDesign, check_name
+from exopin.exceptions import DesignError
+from exopin.io import atomic_write, check_output_dir, remove_stale_temps, write_table
+from exopin.leg.urdf import render_urdf
+
+PARAMETERS: dict[str, str] = {
+    "thigh": "m", "shank": "m",
+    "hip_mass": "kg", "knee_mass": "kg", "ankle_mass": "kg",
+    "ratio": "", "hip_ratio": "", "knee_ratio": "",
+    "je": "kg m^2", "hip_je": "kg m^2", "knee_je": "kg m^2",
+    "mass_scale": "", "inertia_scale": "", "length_scale": "",
+    "friction": "bool", "inertia": "bool",
+}
+"""Variant parameters and their units (``bool``: a switch)."""
+
+
+def apply_params(design: LegDesign, params: Mapping[str, Any]) -> LegDesign:
+    """Apply named parameters (:data:`PARAMETERS`) to ``design``.
+
+    Order: lengths; masses; ratios (Je follows eq. 1); Je given directly;
+    scales (mass, inertia, length); ``friction=False`` / ``inertia=False``.
+    ``None`` values are ignored.
+
+    Raises:
+        DesignError: for an unknown parameter or a value out of range.
+    """
+    p = {k: v for k, v in params.items() if v is not None}
+    unknown = sorted(set(p) - set(PARAMETERS))
+    if unknown:
+        raise DesignError(f"{unknown[0]}: unknown design parameter; known: {', '.join(PARAMETERS)}")
+    d = design.with_lengths(thigh=p.get("thigh"), shank=p.get("shank"))
+    d = d.with_masses(hip=p.get("hip_mass"), knee=p.get("knee_mass"), ankle=p.get("ankle_mass"))
+    if "ratio" in p:
+        d = d.with_ratio(p["ratio"])
+    if "hip_ratio" in p or "knee_ratio" in p:
+        d = d.with_ratio(hip=p.get("hip_ratio"), knee=p.get("knee_ratio"))
+    if "je" in p:
+        d = d.with_inertia(p["je"])
+    if "hip_je" in p or "knee_je" in p:
+        d = d.with_inertia(hip=p.get("hip_je"), knee=p.get("knee_je"))
+    d = d.scaled(mass=p.get("mass_scale", 1.0), inertia=p.get("inertia_scale", 1.0),
+                 length=p.get("length_scale", 1.0))
+    for switch in ("friction", "inertia"):
+        v = p.get(switch, True)
+        if not isinstance(v, bool):
+            raise DesignError(f"{switch}: must be true or false, got {v!r}")
+    if p.get("friction") is False:
+        d = d.without_friction()
+    if p.get("inertia") is False:
+        d = d.without_inertia()
+    return d
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, bool):
+        return "on" if v else "off"
+    return f"{float(v):g}".replace("+", "")
+
+
+def variant_name(base: str, params: Mapping[str, Any]) -> str:
+    """Deterministic name of a variant: ``base__key-value__key-value`` (keys in grid order)."""
+    name = "__".join([base] + [f"{k}-{_fmt(v)}" for k, v in params.items()])
+    if len(name) > 64:  # too long for a name: keep it unique and deterministic with a digest
+        digest = hashlib.sha1(name.encode("utf-8")).hexdigest()[:10]
+        name = f"{base[:50]}__{digest}"
+    return check_name(name, param="variant name")
+
+
+def parse_grid(spec: Mapping[str, Any]) -> dict[str, list[Any]]:
+    """Normalise a grid: each parameter -> list of values (a scalar becomes a one-value list).
+
+    A value may be a list, a scalar, or a table ``{start, stop, num}`` (linear,
+    end points included) or ``{start, stop, num, log = true}``.
+    """
+    grid: dict[str, list[Any]] = {}
+    for key, raw in spec.items():
+        if key not in PARAMETERS:
+            raise DesignError(f"{key}: unknown design parameter; known: {', '.join(PARAMETERS)}")
+        if isinstance(raw, Mapping):
+            try:
+                a, b, num = float(raw["start"]), float(raw["stop"]), int(raw["num"])
+            except (KeyError, TypeError, ValueError):
+                raise DesignError(f"{key}: a range needs numeric start, stop and an integer num") from None
+            if not (1 <= num <= 10000) or not (math.isfinite(a) and math.isfinite(b)):
+                raise DesignError(f"{key}: a range needs finite start/stop and num in [1, 10000]")
+            import numpy as np
+            vals = np.geomspace(a, b, num) if raw.get("log") else np.linspace(a, b, num)
+            grid[key] = [float(v) for v in vals]
+        elif isinstance(raw, Sequence) and not isinstance(raw, str):
+            if not raw:
+                raise DesignError(f"{key}: needs at least one value")
+            grid[key] = list(raw)
+        else:
+            grid[key] = [raw]
+    return grid
+
+
+def read_grid_toml(path: str | os.PathLike[str]) -> dict[str, list[Any]]:
+    """Read a variants grid from TOML: a ``[grid]`` table (or top-level keys) of parameters."""
+    p = Path(path)
+    if not p.is_file():
+        raise DesignError(f"grid: file {str(p)!r} does not exist")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise DesignError(f"grid: {str(p)!r} is not valid TOML: {e}") from None
+    return parse_grid(data.get("grid", data))
+
+
+def expand(grid: Mapping[str, list[Any]]) -> list[dict[str, Any]]:
+    """Cartesian product of a grid, in key order then value order."""
+    keys = list(grid)
+    return [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
+
+
+def build_variants(grid: Mapping[str, list[Any]], base: LegDesign = EXOROBOWALKER) -> list[tuple[dict[str, Any], LegDesign]]:
+    """Every design of the grid (validated before anything is written)."""
+    out = []
+    for params in expand(grid):
+        d = apply_params(base, params)
+        out.append((params, d.renamed(variant_name(base.name, params))))
+    return out
+
+
+def write_variants(grid: Mapping[str, list[Any]], outdir: str | os.PathLike[str], *,
+                   base: LegDesign = EXOROBOWALKER, mujoco: bool = True,
+                   progress: bool | None = None) -> pd.DataFrame:
+    """Write one URDF per grid point into ``outdir`` plus ``index.csv``.
+
+    Every design is validated before the first file is written. A file that
+    already holds the exact rendering is kept (a rerun after an interruption
+    redoes only what is missing); each file is written atomically and
+    ``index.csv`` last.
+
+    Returns:
+        The index: ``file``, the grid parameters, and the paper's symbols of each design.
+    """
+    variants = build_variants(grid, base)
+    folder = check_output_dir(outdir)
+    remove_stale_temps(folder)
+    rows = []
+    disable = (not progress) if progress is not None else None
+    for params, design in tqdm(variants, desc="variants", unit="urdf", disable=disable):
+        fname = design.name + ".urdf"
+        text = render_urdf(design, mujoco=mujoco)
+        target = folder / fname
+        if not (target.is_file() and target.read_bytes() == text.encode("utf-8")):
+            atomic_write(target, text)
+        rows.append({"file": fname, **{k: params[k] for k in grid}, **design.summary()})
+    index = pd.DataFrame(rows)
+    write_table(index, folder / "index.csv")
+    return index

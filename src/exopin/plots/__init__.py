@@ -1,0 +1,1 @@
+"""Figures: one file per kind of figure; no backend is switched (callers keep theirs)."""

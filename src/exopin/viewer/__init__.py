@@ -1,0 +1,1 @@
+"""The meshcat viewer: the swing scene, the static page and the live server."""

@@ -1,0 +1,603 @@
+"""The bad-input matrix (issue 7): every CLI command x every class of bad input.
+
+Each cell runs the venv's ``exopin`` as a subprocess in a fresh temporary
+folder (its working directory; every input and output path lies inside it),
+several cells at a time, and checks that
+
+* the exit status is 2 (usage) or 1 (input);
+* stderr is exactly one line, naming the problem (a keyword of the case);
+* there is no Python traceback;
+* no file is left behind (the folder's recursive listing, sizes included, is
+  the same before and after);
+* it finishes within 5 s (the child's CPU time, which does not depend on what else the
+  machine runs; on an idle machine the wall clock is held to 5 s too, see :func:`wall_limit`).
+
+The matrix is data: :data:`COMMANDS` says, per command, the valid base
+arguments and how to inject each input class (which option takes a number,
+how a URDF is given, where the output goes); :data:`CASES` lists the input
+classes. A new command is one :class:`Command` entry (a registered command
+without one fails ``test_every_command_has_an_entry``); a case that does not
+apply to a command is shown as ``-``. A control row runs each command's base
+arguments, which must succeed: so every failure below it is the bad input's
+doing. The table (cases x commands, pass/FAIL/-) and the counts are printed at
+the end of :func:`test_bad_input_matrix` (through ``capsys.disabled()``, so they
+show without ``-s``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pytest
+
+TIMEOUT = 5.0
+"""Budget of one run [s] (CPU time of the child; the wall clock too on an idle machine)."""
+MAX_WALL = 30.0
+CONTROL_WALL = 300.0
+"""Wall limit of a control run (a valid invocation does real work)."""
+WORKERS = max(2, min(4, os.cpu_count() or 2))
+
+# -- the commands -----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Command:
+    """How to drive one command with bad input.
+
+    Attributes:
+        base: arguments of a valid, fast invocation (without the output option); the
+            control row checks that ``base`` + the output succeeds.
+        number: the option that takes a number, and is given each bad number.
+        urdf: how a URDF is given: ``"positional"`` (first), an option such as ``"--base"``, or None.
+        output: ``("file", name)`` / ``("dir", name)``: ``-o`` and a valid target in the
+            case folder (always given, so a run that wrongly succeeds leaves a file), or None.
+        required: groups of tokens of ``base`` whose absence is an error (an option with
+            its value, or a positional).
+        name: the option that names a design (reaches URDFs and file names), or None.
+        inputs: files (keys of :data:`INPUT_FILES`) that ``base`` reads, created in each case folder.
+    """
+
+    base: tuple[str, ...] = ()
+    number: str | None = None
+    urdf: str | None = None
+    output: tuple[str, str] | None = None
+    output_option: str = "-o"
+    required: tuple[tuple[str, ...], ...] = ()
+    name: str | None = "--name"
+    inputs: tuple[str, ...] = ()
+
+
+COMMANDS: dict[str, Command] = {
+    "urdf": Command(number="--thigh", output=("file", "leg.urdf")),
+    "variants": Command(base=("--ratio", "50,80", "-q"), number="--ratio", output=("dir", "variants"),
+                        required=(("-o",),), name=None),
+    "swing": Command(base=("--omega", "4"), number="--omega", urdf="positional", output=("file", "swing.csv"),
+                     required=(("--omega", "4"),)),
+    "sweep": Command(base=("--n-omega", "5", "-q"), number="--omega-max", urdf="positional",
+                     output=("file", "sweep.csv")),
+    "reproduce": Command(base=("--no-sensitivity", "--n-omega", "5", "-q"), number="--n-omega",
+                         output=("dir", "study"), required=(("-o",),)),
+    "view": Command(base=("--omega", "4"), number="--omega", urdf="positional", output=("file", "view.html"),
+                    required=(("--omega", "4"),)),
+    "map": Command(base=("--x", "ratio=50,80", "--y", "mass_scale=1,2", "--n-omega", "5", "-q"),
+                   number="--omega-max", output=("file", "map.csv"), required=(("--x", "ratio=50,80"),)),
+    "validate": Command(base=("--omega", "4", "--samples", "64", "--no-reference"), number="--tol",
+                        urdf="positional", output=("file", "validate.csv")),
+    "freeswing": Command(base=("--duration", "1"), number="--release-deg", urdf="positional",
+                         output=("file", "freeswing.csv")),
+    "select": Command(base=("--n-omega", "5", "-q"), number="--n-omega", output=("file", "select.csv"),
+                      name=None),
+    "identify": Command(base=("log.csv",), number="--thigh", urdf="--base", output=("file", "id.urdf"),
+                        required=(("log.csv",),), inputs=("log.csv",)),
+}
+"""Every command the parser registers needs an entry (``test_every_command_has_an_entry``)."""
+
+
+def _swing_log() -> bytes:
+    """A bench log as ``exopin swing`` writes it (the standard design at 4 rad/s)."""
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.io import table_bytes
+    from exopin.leg.model import load_model
+    from exopin.analysis.sweep import swing_frame
+    from exopin.dynamics.trajectory import PaperSwing
+
+    return table_bytes(swing_frame(load_model(EXOROBOWALKER), PaperSwing().sample(4.0, 128)))
+
+
+INPUT_FILES: dict[str, Callable[[], bytes]] = {"log.csv": _swing_log}
+_INPUT_CACHE: dict[str, bytes] = {}
+_INPUT_LOCK = threading.Lock()
+
+
+def input_file(name: str) -> bytes:
+    with _INPUT_LOCK:
+        if name not in _INPUT_CACHE:
+            _INPUT_CACHE[name] = INPUT_FILES[name]()
+        return _INPUT_CACHE[name]
+
+
+def registered_commands() -> list[str]:
+    """The commands ``exopin.cli.build_parser()`` registers, in order."""
+    from exopin.cli import build_parser
+
+    parser = build_parser()
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return list(action.choices)
+    return []
+
+
+# -- the input classes ------------------------------------------------------------------------
+
+STANDARD_URDF: str | None = None
+
+
+def standard_urdf() -> str:
+    global STANDARD_URDF
+    if STANDARD_URDF is None:
+        from exopin.leg.design import EXOROBOWALKER
+        from exopin.leg.urdf import render_urdf
+
+        STANDARD_URDF = render_urdf(EXOROBOWALKER)
+    return STANDARD_URDF
+
+
+def _loop(text: str) -> str:
+    return text.replace("</robot>", '  <joint name="loop" type="fixed"><parent link="ankle"/>'
+                                    '<child link="pelvis"/></joint>\n</robot>')
+
+
+def _missing_link(text: str) -> str:
+    start = text.index('<link name="shank">')
+    end = text.index("</link>", start) + len("</link>")
+    return text[:start] + text[end:]
+
+
+def _joint_twice(text: str) -> str:
+    start = text.index('<joint name="knee" type="revolute">')
+    end = text.index("</joint>", start) + len("</joint>")
+    return text[:end] + "\n  " + text[start:end] + text[end:]
+
+
+BILLION_LAUGHS = """<?xml version="1.0"?>
+<!DOCTYPE robot [
+ <!ENTITY lol "lol">
+ <!ENTITY lol1 "&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;">
+ <!ENTITY lol2 "&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;">
+ <!ENTITY lol3 "&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;">
+ <!ENTITY lol4 "&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;">
+ <!ENTITY lol5 "&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;">
+ <!ENTITY lol6 "&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;">
+ <!ENTITY lol7 "&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;">
+ <!ENTITY lol8 "&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;">
+ <!ENTITY lol9 "&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;">
+]>
+<robot name="&lol9;"><link name="base"/></robot>
+"""
+
+EXTERNAL_ENTITY = """<?xml version="1.0"?>
+<!DOCTYPE robot [ <!ENTITY xxe SYSTEM "file:///etc/passwd"> ]>
+<robot name="leak"><link name="&xxe;"/></robot>
+"""
+
+def _external_dtd(text: str) -> str:
+    """A valid leg URDF that names an external DTD on the network (refused: no DTDs at all)."""
+    head, rest = text.split("\n", 1)
+    return head + '\n<!DOCTYPE robot SYSTEM "http://127.0.0.1:9/robot.dtd">\n' + rest
+
+URDF_CONTENT: dict[str, Callable[[], str]] = {
+    "urdf: not XML": lambda: "this is not XML, it is a sentence.\n",
+    "urdf: truncated": lambda: standard_urdf()[: len(standard_urdf()) // 2],
+    "urdf: loop": lambda: _loop(standard_urdf()),
+    "urdf: missing link": lambda: _missing_link(standard_urdf()),
+    "urdf: joint twice": lambda: _joint_twice(standard_urdf()),
+    "urdf: billion laughs": lambda: BILLION_LAUGHS,
+    "urdf: external entity": lambda: EXTERNAL_ENTITY,
+    "urdf: external DTD": lambda: _external_dtd(standard_urdf()),
+    "urdf: unsafe link name": lambda: standard_urdf().replace('"shank"', '"&lt;/script&gt;&lt;script&gt;x"'),
+}
+
+
+@dataclass(frozen=True)
+class Case:
+    """One class of bad input.
+
+    Attributes:
+        name: row label.
+        kind: ``"number"``, ``"option"``, ``"required"``, ``"urdf"`` or ``"output"``.
+        value: the bad number (for ``number``), or None for "value missing".
+        keywords: any of these words must appear in the error line (besides, for numbers, the
+            option name).
+    """
+
+    name: str
+    kind: str
+    value: str | None = None
+    keywords: tuple[str, ...] = ()
+
+
+CASES: tuple[Case, ...] = (
+    Case("number: missing value", "number", None),
+    Case("number: zero", "number", "0"),
+    Case("number: negative", "number", "-1"),
+    Case("number: NaN", "number", "nan"),
+    Case("number: infinite", "number", "inf"),
+    Case("number: huge (1e300)", "number", "1e300"),
+    Case("number: non-numeric", "number", "abc"),
+    Case("number: wrong unit", "number", "4kg/s"),
+    Case("number: empty string", "number", ""),
+    Case("unknown option", "option", keywords=("--bogus-option",)),
+    Case("unsafe name", "name", "../x\"y", keywords=("name",)),
+    Case("required input absent", "required", keywords=("required", "omega", "output", "-o")),
+    Case("urdf: file missing", "urdf", keywords=("does not exist",)),
+    Case("urdf: is a folder", "urdf", keywords=("folder",)),
+    Case("urdf: not XML", "urdf", keywords=("xml",)),
+    Case("urdf: truncated", "urdf", keywords=("xml",)),
+    Case("urdf: loop", "urdf", keywords=("loop",)),
+    Case("urdf: missing link", "urdf", keywords=("missing link",)),
+    Case("urdf: joint twice", "urdf", keywords=("twice",)),
+    Case("urdf: billion laughs", "urdf", keywords=("unsafe", "entit")),
+    Case("urdf: external entity", "urdf", keywords=("unsafe", "entit", "external")),
+    Case("urdf: external DTD", "urdf", keywords=("unsafe", "external", "dtd")),
+    Case("urdf: unsafe link name", "urdf", keywords=("not allowed",)),
+    Case("output: wrong kind", "output", keywords=("folder", "a file")),
+    Case("output: unwritable", "output", keywords=("not writable",)),
+    Case("output: missing folder", "output", keywords=("does not exist",)),
+)
+
+
+# -- running one cell ---------------------------------------------------------------------------
+
+
+@dataclass
+class Run:
+    """One subprocess run of a cell."""
+
+    argv: list[str]
+    ok: bool
+    why: str = ""
+    seconds: float = 0.0
+    stderr: str = ""
+    cpu: float = 0.0
+
+
+@dataclass
+class Cell:
+    """A (case, command) cell: one run, or none if the case does not apply to the command."""
+
+    case: str
+    command: str
+    runs: list[Run] = field(default_factory=list)
+
+    @property
+    def applicable(self) -> bool:
+        return bool(self.runs)
+
+    @property
+    def ok(self) -> bool:
+        return all(r.ok for r in self.runs)
+
+
+def listing(folder: Path) -> dict[str, tuple[bool, int]]:
+    """Recursive listing: relative path -> (is_dir, size)."""
+    out = {}
+    for root, dirs, files in os.walk(folder):
+        for d in dirs:
+            p = Path(root) / d
+            out[str(p.relative_to(folder))] = (True, 0)
+        for f in files:
+            p = Path(root) / f
+            try:
+                out[str(p.relative_to(folder))] = (False, p.lstat().st_size)
+            except OSError:
+                out[str(p.relative_to(folder))] = (False, -1)
+    return out
+
+
+def _norm(s: str) -> str:
+    return s.lower().replace("-", "_")
+
+
+def _exe() -> str:
+    exe = Path(sys.executable).with_name("exopin")
+    assert exe.is_file(), f"exopin console script not found beside {sys.executable}"
+    return str(exe)
+
+
+def wall_limit() -> float:
+    """The wall-clock limit of one run: :data:`TIMEOUT`, stretched when the machine is overloaded.
+
+    The 5 s budget is checked on the child's CPU time (load-independent); the wall clock only
+    catches hangs, and on a machine whose load exceeds its cores (other test suites running)
+    it is scaled by ``load / cores`` (at most :data:`MAX_WALL`).
+    """
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        load = 0.0
+    return min(MAX_WALL, TIMEOUT * max(1.0, load / (os.cpu_count() or 1)))
+
+
+def run_exopin_timed(argv: list[str], cwd: Path, env: dict, *,
+                     control: bool = False) -> tuple[int | None, str, float, float]:
+    """Run ``exopin argv``: (exit status or None if killed, stderr, wall s, CPU s of the child)."""
+    limit = CONTROL_WALL if control else wall_limit()
+    t0 = time.monotonic()
+    proc = subprocess.Popen([_exe(), *argv], cwd=cwd, env=env, stdin=subprocess.DEVNULL,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    chunks: list[bytes] = []
+    reader = threading.Thread(target=lambda: chunks.append(proc.stderr.read()), daemon=True)
+    reader.start()
+    killed = False
+    while True:
+        pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+        if pid:
+            break
+        if time.monotonic() - t0 > limit and not killed:
+            proc.kill()
+            killed = True
+        time.sleep(0.01)
+    dt = time.monotonic() - t0
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    reader.join(5)
+    proc.stderr.close()
+    err = b"".join(chunks).decode("utf-8", "replace")
+    return (None if killed else proc.returncode), err, dt, usage.ru_utime + usage.ru_stime
+
+
+def _make_unwritable(folder: Path) -> bool:
+    """Make ``folder`` unwritable for this user; False if that is impossible (e.g. root w/o chattr)."""
+    folder.chmod(0o555)
+    if os.access(folder, os.W_OK):
+        if shutil.which("chattr") is None:
+            return False
+        subprocess.run(["chattr", "+i", str(folder)], check=False, capture_output=True)
+    return not os.access(folder, os.W_OK)
+
+
+def _release(folder: Path) -> None:
+    if shutil.which("chattr") is not None:
+        subprocess.run(["chattr", "-i", str(folder)], check=False, capture_output=True)
+    folder.chmod(0o755)
+
+
+def _output_args(cmd: Command, case: Case | None, cwd: Path) -> list[str] | None:
+    """The output arguments of a run: valid target, or the case's bad target."""
+    if cmd.output is None:
+        return None if case is not None and case.kind == "output" else []
+    kind, name = cmd.output
+    if case is None or case.kind != "output":
+        return [cmd.output_option, name]
+    if case.name == "output: wrong kind":
+        if kind == "file":
+            (cwd / "a_folder").mkdir()
+            return [cmd.output_option, "a_folder"]
+        (cwd / "a_file").write_text("not a folder\n")
+        return [cmd.output_option, "a_file"]
+    if case.name == "output: unwritable":
+        ro = cwd / "readonly"
+        ro.mkdir()
+        return [cmd.output_option, f"readonly/{name}"]
+    if case.name == "output: missing folder":
+        return [cmd.output_option, f"no_such_folder/{name}"]
+    raise AssertionError(case.name)
+
+
+def _without(base: tuple[str, ...], tokens: tuple[str, ...]) -> list[str]:
+    """``base`` without the first run of ``tokens`` (an option and its value, or a positional)."""
+    b = list(base)
+    for i in range(len(b) - len(tokens) + 1):
+        if tuple(b[i:i + len(tokens)]) == tokens:
+            return b[:i] + b[i + len(tokens):]
+    raise AssertionError(f"{tokens} not in {base}")
+
+
+def _drop(base: tuple[str, ...], option: str) -> list[str]:
+    """``base`` without ``option`` and its value (if present)."""
+    b = list(base)
+    if option in b:
+        i = b.index(option)
+        return b[:i] + b[i + 2:]
+    return b
+
+
+CONTROL = "(control) valid input"
+
+
+def plan(command: str, cmd: Command, case: Case | None, cwd: Path) -> tuple[list[str], tuple[str, ...]] | None:
+    """The argument vector of a cell and the keywords its error must contain; None: not applicable.
+
+    ``case=None`` is the control: the valid invocation.
+    """
+    for name in cmd.inputs:
+        (cwd / name).write_bytes(input_file(name))
+    if case is None:
+        return [command, *cmd.base, *_output_args(cmd, None, cwd)], ()
+    out = _output_args(cmd, case, cwd)
+    if out is None:
+        return None
+    if case.kind == "number":
+        if cmd.number is None:
+            return None
+        opt = cmd.number
+        rest = _drop(cmd.base, opt)
+        if case.value is None:  # the option is last, its value missing
+            return [command, *rest, *out, opt], (opt.lstrip("-"),)
+        return [command, *rest, f"{opt}={case.value}", *out], (opt.lstrip("-"),)
+    if case.kind == "name":
+        if cmd.name is None:
+            return None
+        return [command, *cmd.base, f"{cmd.name}={case.value}", *out], case.keywords
+    if case.kind == "option":
+        return [command, *cmd.base, *out, "--bogus-option", "1"], case.keywords
+    if case.kind == "required":
+        if not cmd.required:
+            return None
+        tokens = cmd.required[0]
+        if tokens == (cmd.output_option,):
+            return [command, *cmd.base], (cmd.output_option, "output", "required")
+        what = tokens[0].lstrip("-").removesuffix(".csv")
+        return [command, *_without(cmd.base, tokens), *out], (what, "required")
+    if case.kind == "urdf":
+        if cmd.urdf is None:
+            return None
+        if case.name == "urdf: file missing":
+            path = "no_such_leg.urdf"
+        elif case.name == "urdf: is a folder":
+            (cwd / "leg_folder.urdf").mkdir()
+            path = "leg_folder.urdf"
+        else:
+            (cwd / "bad.urdf").write_text(URDF_CONTENT[case.name](), encoding="utf-8")
+            path = "bad.urdf"
+        if cmd.urdf == "positional":
+            return [command, path, *cmd.base, *out], case.keywords
+        return [command, *cmd.base, cmd.urdf, path, *out], case.keywords
+    if case.kind == "output":
+        return [command, *cmd.base, *out], case.keywords
+    raise AssertionError(case.kind)
+
+
+def _child_env() -> dict[str, str]:
+    env = dict(os.environ)
+    env.pop("PYTHONWARNINGS", None)
+    env["MPLBACKEND"] = "Agg"
+    env["OMP_NUM_THREADS"] = env["OPENBLAS_NUM_THREADS"] = "1"
+    return env
+
+
+def run_cell(command: str, case: Case | None, cwd: Path) -> Cell:
+    """Run one cell in the fresh folder ``cwd`` (``case=None``: the control, which must succeed)."""
+    cell = Cell(CONTROL if case is None else case.name, command)
+    cmd = COMMANDS[command]
+    planned = plan(command, cmd, case, cwd)
+    if planned is None:
+        return cell
+    argv, keywords = planned
+    locked = None
+    if case is not None and case.name == "output: unwritable":
+        locked = cwd / "readonly"
+        if not _make_unwritable(locked):
+            _release(locked)
+            cell.runs.append(Run(argv, False, "cannot make a folder unwritable for this user"))
+            return cell
+    before = listing(cwd)
+    try:
+        code, err, dt, cpu = run_exopin_timed(argv, cwd, _child_env(), control=case is None)
+    finally:
+        if locked is not None:
+            _release(locked)
+    if code is None:
+        cell.runs.append(Run(argv, False, f"did not finish within {dt:.1f} s (killed)", dt, err.strip(), cpu))
+        return cell
+    after = listing(cwd)
+    why = []
+    if "Traceback" in err:
+        why.append("traceback")
+    if case is None:  # the control: the base invocation works and writes its output
+        if code != 0:
+            why.append(f"exit status {code} (the matrix's base arguments are wrong)")
+        if cmd.output is not None and cmd.output[1] not in after:
+            why.append(f"did not write {cmd.output[1]}")
+        cell.runs.append(Run(argv, not why, "; ".join(why), dt, err.strip(), cpu))
+        return cell
+    lines = err.splitlines()
+    if code not in (1, 2):
+        why.append(f"exit status {code}")
+    if cpu > TIMEOUT:
+        why.append(f"took {cpu:.1f} s of CPU (limit {TIMEOUT:g} s)")
+    if len(lines) != 1 or not lines[0].strip():
+        why.append(f"{len(lines)} stderr lines")
+    elif not any(_norm(k) in _norm(lines[0]) for k in keywords):
+        why.append(f"error does not name {' / '.join(keywords)}")
+    if after != before:
+        new = sorted(set(after) - set(before)) or sorted(k for k in after if after[k] != before.get(k))
+        why.append(f"left behind {new[:3]}")
+    cell.runs.append(Run(argv, not why, "; ".join(why), dt, err.strip(), cpu))
+    return cell
+
+
+# -- the tests ---------------------------------------------------------------------------------
+
+
+def test_every_command_has_an_entry():
+    """A command the parser registers but the matrix does not know is a failure: add one entry."""
+    missing = [c for c in registered_commands() if c not in COMMANDS]
+    assert not missing, f"add a Command entry to COMMANDS in tests/test_bad_input.py for: {', '.join(missing)}"
+
+
+@pytest.fixture(scope="module")
+def matrix(tmp_path_factory):
+    commands = [c for c in registered_commands() if c in COMMANDS]
+    root = tmp_path_factory.mktemp("bad_input")
+    jobs = []
+    for ci, case in enumerate((None, *CASES)):
+        for command in commands:
+            folder = root / f"c{ci:02d}_{command}"
+            folder.mkdir()
+            jobs.append((command, case, folder))
+    jobs.sort(key=lambda j: j[1] is not None)  # the slow controls first, so the pool stays busy
+    t0 = time.monotonic()
+    with ThreadPoolExecutor(max_workers=WORKERS) as pool:
+        cells = list(pool.map(lambda job: run_cell(*job), jobs))
+    return commands, cells, time.monotonic() - t0
+
+
+def render_table(commands: list[str], cells: list[Cell]) -> str:
+    by = {(c.case, c.command): c for c in cells}
+    names = [CONTROL] + [c.name for c in CASES]
+    w0 = max(len(n) for n in names)
+    widths = [max(len(c), 4) for c in commands]
+    head = "case".ljust(w0) + " | " + " | ".join(c.ljust(w) for c, w in zip(commands, widths))
+    lines = [head, "-" * len(head)]
+    for name in names:
+        row = []
+        for command, w in zip(commands, widths):
+            cell = by[(name, command)]
+            mark = "-" if not cell.applicable else ("pass" if cell.ok else "FAIL")
+            row.append(mark.ljust(w))
+        lines.append(name.ljust(w0) + " | " + " | ".join(row))
+    return "\n".join(lines)
+
+
+def test_bad_input_matrix(matrix, capsys):
+    commands, cells, seconds = matrix
+    bad = [c for c in cells if c.case != CONTROL and c.applicable]
+    controls = [c for c in cells if c.case == CONTROL]
+    passed = [c for c in bad if c.ok]
+    table = render_table(commands, cells)
+    slowest = max((r.cpu for c in bad for r in c.runs), default=0.0)
+    summary = (f"bad-input matrix: {len(CASES)} cases x {len(commands)} commands = {len(bad)} applicable cells "
+               f"tried, {len(passed)} passed, {len(bad) - len(passed)} failed; controls "
+               f"{sum(c.ok for c in controls)}/{len(controls)} ok; slowest bad-input run {slowest:.2f} s CPU; "
+               f"wall {seconds:.0f} s with {WORKERS} workers (load {os.getloadavg()[0]:.1f} on "
+               f"{os.cpu_count()} CPUs)")
+    failures = [f"  {c.case} / {c.command}: {r.why}\n    exopin {' '.join(r.argv)}\n    stderr: {r.stderr[-300:]!r}"
+                for c in cells if c.applicable for r in c.runs if not r.ok]
+    with capsys.disabled():
+        print("\n" + table + "\n" + summary)
+        if failures:
+            print("failures:\n" + "\n".join(failures))
+    assert not failures, summary + "\n" + "\n".join(failures)
+
+
+@pytest.mark.parametrize("argv,keyword", [([], "command"), (["no-such-command"], "invalid choice"),
+                                          (["--bogus-option"], "command"),  # argparse names the missing command first
+                                          (["urdf", "--help=x"], "help")])
+def test_top_level_usage_errors(tmp_path, argv, keyword):
+    """Without a valid command: exit 2, one line, no file."""
+    code, err, _, cpu = run_exopin_timed(argv, tmp_path, _child_env())
+    assert code == 2, err
+    lines = err.splitlines()
+    assert len(lines) == 1 and keyword in lines[0].lower() and "Traceback" not in err, err
+    assert cpu <= TIMEOUT
+    assert listing(tmp_path) == {}
