@@ -39,6 +39,10 @@ _PUBLIC = {
     # actuators
     "load_catalog": "exopin.actuators.catalog", "select": "exopin.actuators.selection",
     "identify": "exopin.actuators.identify",
+    # gait
+    "normative_gait": "exopin.gait.normative", "gait_speeds": "exopin.gait.normative",
+    "gait_events": "exopin.gait.normative", "normative_trajectory": "exopin.gait.trajectory",
+    "GaitTrajectory": "exopin.gait.trajectory", "read_gait": "exopin.gait.recorded",
     # cross-checks, viewer, paper
     "validate": "exopin.crosscheck.mujoco", "LegSwing": "exopin.viewer.scene",
     "write_swing_html": "exopin.viewer.scene", "reproduce": "exopin.paper.reproduce",

@@ -57,5 +57,9 @@ class ViewerError(ExopinError):
     """The viewer cannot start, or its server does not answer."""
 
 
+class GaitError(ExopinError, ValueError):
+    """A gait record, speed class or gait option is invalid."""
+
+
 class ExopinWarning(UserWarning):
     """A value is accepted but lies outside the range the paper uses."""

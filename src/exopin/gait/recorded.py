@@ -1,0 +1,344 @@
+r"""Recorded gait from the lab: CSV tables and C3D files (Plug-in-Gait angle outputs).
+
+**CSV.** One header row, then one row per sample:
+
+* a time column ``t`` / ``time`` [s] (one or more strides), or a cycle column ``cycle``
+  (fraction 0 ... 1) or ``percent`` (0 ... 100) holding one stride;
+* angle columns ``hip``, ``knee``, ``ankle`` (also ``q_hip``, ...), sagittal, flexion /
+  dorsiflexion positive; the unit in the header (``hip_deg``, ``knee [rad]``) or by the
+  ``angle_unit`` option; ``pelvic_tilt`` (anterior positive) for a hip angle to the vertical;
+* optionally ``foot_strike`` (1 at the foot-contact samples) in a time table.
+
+A time table is cut into strides at its foot strikes, else every ``stride_time`` from its
+first sample, else it is one stride from its first to its last sample. A stride's samples
+get cycle fractions ``(t - t_strike) / (t_next - t_strike)``.
+
+**C3D** (through ezc3d). The sagittal (first) component of the Plug-in-Gait outputs
+``LHipAngles``, ``LKneeAngles``, ``LAnkleAngles`` (``R...`` for the right side; a
+``subject:`` prefix is accepted; ``LPelvisAngles`` for the pelvic tilt), in degrees; frame
+``i`` is at time ``(first_frame + i) / rate`` (ezc3d's 0-based first frame). Strides run
+between consecutive ``Foot Strike`` events of the side (``EVENT:TIMES`` minutes and
+seconds); ``Foot Off`` events of that side give the stance/swing boundary.
+
+Strides are averaged (each resampled onto 51 cycle fractions, mean and SD across strides)
+or kept apart (one fit per stride).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from exopin.exceptions import GaitError
+from exopin.gait.fourier import DEFAULT_HARMONICS
+from exopin.gait.normative import HIP_REFERENCES, N_SAMPLES
+from exopin.gait.stride import StridePeriod, stride_period
+from exopin.gait.trajectory import GaitTrajectory, check_joints, fit_stride
+
+ANGLE_UNITS = ("deg", "rad")
+MAX_ANGLE_DEG = 180.0
+MIN_STRIDE_SAMPLES = 8
+_ANGLE_COL = re.compile(r"^(?:q_)?(hip|knee|ankle|pelvic_tilt)(?:\s*[_ ]?\s*[\[(]?\s*(deg|rad)\s*[\])]?)?$")
+_TIME_COL = re.compile(r"^(?:t|time)(?:\s*[_ ]?\s*[\[(]?\s*s\s*[\])]?)?$")
+_CYCLE_COL = re.compile(r"^cycle$")
+_PERCENT_COL = re.compile(r"^(?:percent|cycle_pct|cycle_percent|%\s*cycle|cycle\s*[\[(]\s*%\s*[\])])$")
+
+
+@dataclass(frozen=True)
+class Stride:
+    """One stride: cycle fractions (m,), angles [deg] (m, nv), duration [s] or None."""
+
+    cycle: np.ndarray
+    angles_deg: np.ndarray
+    duration: float | None = None
+
+
+@dataclass(frozen=True)
+class RecordedGait:
+    """Strides read from a file.
+
+    Attributes:
+        joints: joint names of the angle columns.
+        strides: the complete strides.
+        source: file name.
+        hip_reference: ``"pelvis"`` or ``"vertical"`` (hip minus pelvic tilt).
+        foot_off: mean stance/swing boundary [fraction of the cycle], if the file gives it.
+    """
+
+    joints: tuple[str, ...]
+    strides: tuple[Stride, ...]
+    source: str
+    hip_reference: str = "pelvis"
+    foot_off: float | None = None
+
+    def mean_stride(self, n: int = N_SAMPLES) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Cycle fractions (n,), mean and SD across strides [deg] (n, nv), each stride resampled linearly."""
+        x = np.linspace(0.0, 1.0, n)
+        curves = np.stack([np.column_stack([np.interp(x, s.cycle, s.angles_deg[:, i]) for i in range(len(self.joints))])
+                           for s in self.strides])
+        sd = curves.std(axis=0, ddof=1) if len(self.strides) > 1 else np.zeros_like(curves[0])
+        return x, curves.mean(axis=0), sd
+
+    def trajectories(self, *, average: bool = True, harmonics: int = DEFAULT_HARMONICS,
+                     stride_time: float | None = None, cadence: float | None = None,
+                     leg_length: float | None = None, cadence_hat: float | None = None) -> list[GaitTrajectory]:
+        """The strides as gait trajectories: one (averaged) or one per stride.
+
+        Stride period: ``stride_time`` [s] or ``cadence`` [steps/min] if given, else the
+        recorded durations (their mean when averaged), else Hof scaling (``leg_length`` and
+        ``cadence_hat``).
+        """
+        durations = [s.duration for s in self.strides]
+
+        def period(d):
+            if stride_time is None and cadence is None and d is not None:
+                return StridePeriod(float(d), "recorded")
+            return stride_period(cadence_hat=cadence_hat, leg_length=leg_length, stride_time=stride_time,
+                                 cadence=cadence)
+
+        if average:
+            x, mean, sd = self.mean_stride()
+            d = float(np.mean(durations)) if all(v is not None for v in durations) else None
+            label = self.source if len(self.strides) == 1 else f"{self.source} (mean of {len(self.strides)} strides)"
+            return [fit_stride(x, mean, self.joints, period(d), harmonics=harmonics, label=label,
+                               hip_reference=self.hip_reference, sd_deg=sd, foot_off=self.foot_off)]
+        return [fit_stride(s.cycle, s.angles_deg, self.joints, period(s.duration), harmonics=harmonics,
+                           label=f"{self.source} stride {k + 1}", hip_reference=self.hip_reference,
+                           foot_off=self.foot_off)
+                for k, s in enumerate(self.strides)]
+
+
+def _check_angles(name: str, what: str, deg: np.ndarray) -> None:
+    bad = np.flatnonzero(np.abs(deg) > MAX_ANGLE_DEG)
+    if bad.size:
+        raise GaitError(f"{name}: {what} angle {deg[bad[0]]:g} deg at sample {bad[0] + 1} is outside "
+                        f"+-{MAX_ANGLE_DEG:g} deg (wrong unit? give --angle-unit)")
+
+
+def _select_joints(name: str, available: list[str], joints) -> tuple[str, ...]:
+    if joints is None:
+        joints = ("hip", "knee", "ankle") if "ankle" in available else ("hip", "knee")
+    joints = check_joints(joints)
+    missing = [j for j in joints if j not in available]
+    if missing:
+        raise GaitError(f"{name}: no {', '.join(missing)} angle (needs {', '.join(joints)}; found "
+                        f"{', '.join(available) or 'none'})")
+    return joints
+
+
+def _hip_reference(name: str, hip_reference: str, available: list[str]) -> str:
+    if hip_reference not in HIP_REFERENCES:
+        raise GaitError(f"hip_reference: must be one of {', '.join(HIP_REFERENCES)}, got {hip_reference!r}")
+    if hip_reference == "vertical" and "pelvic_tilt" not in available:
+        raise GaitError(f"{name}: a hip angle to the vertical needs the pelvic tilt (a pelvic_tilt column / "
+                        "PelvisAngles), none found")
+    return hip_reference
+
+
+def _strides_from_time(name: str, t: np.ndarray, q: np.ndarray, strikes: np.ndarray | None,
+                       stride_time: float | None) -> list[Stride]:
+    if strikes is not None:
+        if strikes.size < 2:
+            raise GaitError(f"{name}: fewer than one cycle (needs two foot strikes, found {strikes.size})")
+        bounds = [(strikes[k], strikes[k + 1]) for k in range(strikes.size - 1)]
+    elif stride_time is not None:
+        T = float(stride_time)
+        h = float(np.median(np.diff(t)))
+        n = int(math.floor((t[-1] - t[0] + 0.5 * h) / T))
+        if n < 1:
+            raise GaitError(f"{name}: fewer than one cycle ({t[-1] - t[0]:g} s recorded, stride time {T:g} s)")
+        bounds = [(t[0] + k * T, t[0] + (k + 1) * T) for k in range(n)]
+    else:
+        bounds = [(t[0], t[-1])]
+    out = []
+    tol = 1e-3 * float(np.median(np.diff(t)))  # event times may be float32 (C3D): a thousandth of a frame
+    for a, b in bounds:
+        if not b > a:
+            raise GaitError(f"{name}: foot strikes must be at increasing times, got {a:g} s then {b:g} s")
+        m = (t >= a - tol) & (t <= b + tol)
+        if m.sum() < MIN_STRIDE_SAMPLES:
+            raise GaitError(f"{name}: the stride {a:g} ... {b:g} s has {int(m.sum())} samples, needs at least "
+                            f"{MIN_STRIDE_SAMPLES}")
+        out.append(Stride(np.clip((t[m] - a) / (b - a), 0.0, 1.0), q[m], float(b - a)))
+    return out
+
+
+def read_gait_csv(path: str | os.PathLike[str], *, angle_unit: str | None = None, joints=None,
+                  hip_reference: str = "pelvis", stride_time: float | None = None) -> RecordedGait:
+    """Read a recorded gait table (module docstring: columns, units, strides)."""
+    import pandas as pd
+
+    p = str(path)
+    name = f"gait CSV {os.path.basename(p)!r}"
+    if not os.path.isfile(p):
+        raise GaitError(f"gait CSV: file {p!r} does not exist")
+    if angle_unit is not None and angle_unit not in ANGLE_UNITS:
+        raise GaitError(f"angle_unit: must be deg or rad, got {angle_unit!r}")
+    try:
+        df = pd.read_csv(p, skipinitialspace=True)
+    except Exception as e:
+        raise GaitError(f"{name}: cannot be read as CSV: {str(e).splitlines()[0] if str(e) else type(e).__name__}") from None
+    cols = {str(c).strip().lower(): c for c in df.columns}
+    time_col = next((c for k, c in cols.items() if _TIME_COL.match(k)), None)
+    cycle_col = next((c for k, c in cols.items() if _CYCLE_COL.match(k)), None)
+    pct_col = next((c for k, c in cols.items() if _PERCENT_COL.match(k)), None)
+    strike_col = cols.get("foot_strike")
+    angle_cols: dict[str, tuple[object, str | None]] = {}
+    for k, c in cols.items():
+        m = _ANGLE_COL.match(k)
+        if m:
+            if m.group(1) in angle_cols:
+                raise GaitError(f"{name}: two columns for the {m.group(1)} angle")
+            angle_cols[m.group(1)] = (c, m.group(2))
+    n_x = sum(c is not None for c in (time_col, cycle_col, pct_col))
+    if n_x != 1:
+        raise GaitError(f"{name}: needs exactly one of a time column (t [s]), cycle (0...1) or percent (0...100); "
+                        f"found {n_x}")
+    joints = _select_joints(name, [j for j in ("hip", "knee", "ankle", "pelvic_tilt") if j in angle_cols], joints)
+    hip_reference = _hip_reference(name, hip_reference, list(angle_cols))
+    if len(df) < MIN_STRIDE_SAMPLES:
+        raise GaitError(f"{name}: fewer than one cycle ({len(df)} rows, needs at least {MIN_STRIDE_SAMPLES})")
+    used = [j for j in joints] + (["pelvic_tilt"] if hip_reference == "vertical" else [])
+    xcol = time_col if time_col is not None else (cycle_col if cycle_col is not None else pct_col)
+
+    def column(col, label):
+        v = pd.to_numeric(df[col], errors="coerce").to_numpy(float)
+        bad = np.flatnonzero(~np.isfinite(v))
+        if bad.size:
+            raise GaitError(f"{name}: column {label} has a missing or non-numeric value (NaN) at row {bad[0] + 1}")
+        return v
+
+    x = column(xcol, str(xcol))
+    if np.any(np.diff(x) <= 0):
+        k = int(np.flatnonzero(np.diff(x) <= 0)[0])
+        raise GaitError(f"{name}: column {xcol} must increase strictly, but row {k + 2} ({x[k + 1]:g}) follows "
+                        f"{x[k]:g}")
+    deg = {}
+    for j in used:
+        col, unit = angle_cols[j]
+        if unit is None:
+            unit = angle_unit
+        elif angle_unit is not None and angle_unit != unit:
+            raise GaitError(f"{name}: column {col} says {unit}, angle_unit says {angle_unit}")
+        if unit is None:
+            raise GaitError(f"{name}: the unit of {col} is not stated: name the column {j}_deg or {j}_rad, "
+                            "or give --angle-unit deg|rad")
+        v = column(col, str(col))
+        v = np.degrees(v) if unit == "rad" else v
+        _check_angles(name, j, v)
+        deg[j] = v
+    q = np.column_stack([deg[j] for j in joints])
+    if hip_reference == "vertical":
+        q[:, joints.index("hip")] -= deg["pelvic_tilt"]
+    if time_col is not None:
+        strikes = None
+        if strike_col is not None:
+            flags = column(strike_col, "foot_strike")
+            strikes = x[flags != 0]
+        if stride_time is not None:
+            from exopin.checks import check_number
+
+            stride_time = check_number(stride_time, param="stride_time", unit="s", low=0.0, high=20.0, error=GaitError)
+        strides = _strides_from_time(name, x, q, strikes, stride_time)
+    else:
+        c = x / 100.0 if xcol is pct_col else x
+        if c[0] < -1e-9 or c[-1] > 1.0 + 1e-9:
+            raise GaitError(f"{name}: the cycle must lie within 0 ... 1 (percent 0 ... 100), got {x[0]:g} ... {x[-1]:g}")
+        step = float(np.max(np.diff(c)))
+        if c[0] > 1.5 * step or c[-1] < 1.0 - 1.5 * step or step > 0.2:
+            raise GaitError(f"{name}: fewer than one cycle (the samples cover {c[0]:g} ... {c[-1]:g} of the cycle)")
+        strides = [Stride(c, q, None)]
+    return RecordedGait(joints, tuple(strides), os.path.basename(p), hip_reference)
+
+
+def _c3d_times(ev: dict, key: str) -> np.ndarray:
+    v = np.asarray(ev[key]["value"], dtype=float)
+    if v.ndim == 2 and v.shape[0] == 2:
+        return 60.0 * v[0] + v[1]
+    return v.ravel()
+
+
+def read_gait_c3d(path: str | os.PathLike[str], *, side: str = "left", joints=None,
+                  hip_reference: str = "pelvis") -> RecordedGait:
+    """Read the Plug-in-Gait sagittal angles and foot strikes of one side from a C3D file."""
+    p = str(path)
+    name = f"C3D {os.path.basename(p)!r}"
+    if side not in ("left", "right"):
+        raise GaitError(f"side: must be left or right, got {side!r}")
+    if not os.path.isfile(p):
+        raise GaitError(f"C3D: file {p!r} does not exist")
+    try:
+        import ezc3d
+    except ImportError:
+        raise GaitError("C3D: reading C3D files needs ezc3d (pip install ezc3d)") from None
+    try:
+        c3d = ezc3d.c3d(p)
+    except Exception as e:
+        raise GaitError(f"{name}: cannot be read as C3D: {str(e).splitlines()[0] if str(e) else type(e).__name__}") from None
+    S = "L" if side == "left" else "R"
+    labels = [str(s).strip() for s in c3d["parameters"]["POINT"]["LABELS"]["value"]]
+    bare = [s.split(":")[-1] for s in labels]
+    outputs = {"hip": f"{S}HipAngles", "knee": f"{S}KneeAngles", "ankle": f"{S}AnkleAngles",
+               "pelvic_tilt": f"{S}PelvisAngles"}
+    available = [j for j, lab in outputs.items() if lab in bare]
+    try:
+        joints = _select_joints(name, available, joints)
+    except GaitError:
+        want = ", ".join(outputs[j] for j in (("hip", "knee", "ankle") if joints is None else check_joints(joints)))
+        raise GaitError(f"{name}: no Plug-in-Gait angle outputs {want} (points: {', '.join(labels[:8]) or 'none'}"
+                        f"{' ...' if len(labels) > 8 else ''})") from None
+    hip_reference = _hip_reference(name, hip_reference, available)
+    rate = float(c3d["header"]["points"]["frame_rate"])
+    first = int(c3d["header"]["points"]["first_frame"])
+    pts = np.asarray(c3d["data"]["points"], dtype=float)
+    nf = pts.shape[2]
+    t = (first + np.arange(nf)) / rate
+    deg = {}
+    for j in list(joints) + (["pelvic_tilt"] if hip_reference == "vertical" else []):
+        deg[j] = pts[0, bare.index(outputs[j]), :]
+    ev = c3d["parameters"].get("EVENT", {})
+    context = "Left" if side == "left" else "Right"
+    if not all(k in ev for k in ("LABELS", "TIMES")):
+        raise GaitError(f"{name}: no events (EVENT:LABELS/TIMES); {context} Foot Strike events are needed to cut strides")
+    ev_labels = [str(s).strip() for s in ev["LABELS"]["value"]]
+    contexts = [str(s).strip() for s in ev["CONTEXTS"]["value"]] if "CONTEXTS" in ev else [context] * len(ev_labels)
+    times = _c3d_times(ev, "TIMES")
+    strikes = np.sort([tt for lab, cx, tt in zip(ev_labels, contexts, times)
+                       if lab.lower() == "foot strike" and cx.lower() == context.lower()])
+    offs = np.sort([tt for lab, cx, tt in zip(ev_labels, contexts, times)
+                    if lab.lower() == "foot off" and cx.lower() == context.lower()])
+    if strikes.size == 0:
+        raise GaitError(f"{name}: no {context} Foot Strike events (found: {', '.join(sorted(set(ev_labels))) or 'none'})")
+    strikes = strikes[(strikes >= t[0] - 0.5 / rate) & (strikes <= t[-1] + 0.5 / rate)]
+    if strikes.size < 2:
+        raise GaitError(f"{name}: fewer than one cycle (needs two {context} Foot Strike events within the frames, "
+                        f"found {strikes.size})")
+    q = np.column_stack([deg[j] for j in joints])
+    if hip_reference == "vertical":
+        q[:, joints.index("hip")] -= deg["pelvic_tilt"]
+    strides = _strides_from_time(name, t, q, strikes, None)
+    for k, s in enumerate(strides):
+        if not np.all(np.isfinite(s.angles_deg)):
+            raise GaitError(f"{name}: stride {k + 1} has missing angle frames (NaN); fill the gaps first")
+        for i, j in enumerate(joints):
+            _check_angles(name, j, s.angles_deg[:, i])
+    fo = []
+    for a, b in zip(strikes[:-1], strikes[1:]):
+        inside = offs[(offs > a) & (offs < b)]
+        if inside.size:
+            fo.append((inside[0] - a) / (b - a))
+    return RecordedGait(joints, tuple(strides), os.path.basename(p), hip_reference,
+                        float(np.mean(fo)) if fo else None)
+
+
+def read_gait(path: str | os.PathLike[str], **kwargs) -> RecordedGait:
+    """A recorded gait from a ``.c3d`` or a CSV file (by suffix)."""
+    if str(path).lower().endswith(".c3d"):
+        kw = {k: v for k, v in kwargs.items() if k in ("side", "joints", "hip_reference")}
+        return read_gait_c3d(path, **kw)
+    kw = {k: v for k, v in kwargs.items() if k in ("angle_unit", "joints", "hip_reference", "stride_time")}
+    return read_gait_csv(path, **kw)
