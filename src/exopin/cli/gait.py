@@ -1,0 +1,114 @@
+"""``exopin gait``: torques, power and work of a design along a child's gait cycle."""
+
+from __future__ import annotations
+
+
+def add_parser(sub, common):
+    from exopin.gait.study import DEFAULT_GAIT_SAMPLES
+
+    p = sub.add_parser(
+        "gait", help="torques along a child's gait cycle (normative data at five speeds, or a recording)",
+        description="Interaction (exoskeleton alone), in-air (exoskeleton + passive leg) and approximate walking "
+                    "(exoskeleton + assist x normative moment x body mass) torques, power and work per stride "
+                    "along the gait cycle of Schwartz 2008's children (or a recorded CSV / C3D); writes "
+                    "OUTDIR/gait.csv, summary.csv, figures and report.md / report.html.")
+    common.add_design_options(p, urdf_positional=True)
+    g = p.add_argument_group("gait")
+    g.add_argument("--speed", default="free",
+                   help="speed class (very_slow, slow, free, fast, very_fast), 'all', or a speed in m/s (free)")
+    g.add_argument("--gait-file", help="recorded gait: a CSV (t or cycle/percent, hip, knee[, ankle]) or a C3D "
+                                       "(Plug-in-Gait angles and Foot Strike events)")
+    g.add_argument("--angle-unit", choices=("deg", "rad"), help="unit of a CSV's angles (if its header does not say)")
+    g.add_argument("--side", choices=("left", "right"), default="left", help="side of a C3D (left)")
+    g.add_argument("--strides", choices=("mean", "each"), default="mean",
+                   help="a recording's strides averaged (mean) or each on its own")
+    g.add_argument("--subject-stature", type=common.number("m"), help="child's stature [m] (Hof scaling)")
+    g.add_argument("--subject-mass", type=common.number("kg"), help="child's body mass [kg] (walking moments)")
+    g.add_argument("--leg-length", type=common.number("m"),
+                   help="leg length [m] (default: 0.530 x stature: thigh + shank + ankle height)")
+    g.add_argument("--stride-time", type=common.number("s"), help="stride period [s] (instead of Hof scaling)")
+    g.add_argument("--cadence", type=common.number(), help="cadence [steps/min] (instead of Hof scaling)")
+    g.add_argument("--harmonics", type=common.number(integer=True), default=8, help="Fourier harmonics (8)")
+    g.add_argument("--hip-reference", choices=("pelvis", "vertical"), default="pelvis",
+                   help="hip angle relative to the pelvis (the data's, default) or to the vertical (minus tilt)")
+    g.add_argument("--assist", type=common.number(), default=1.0,
+                   help="fraction of the human moment the device supplies, 0...1 (1)")
+    g.add_argument("--samples", type=common.number(integer=True), default=DEFAULT_GAIT_SAMPLES,
+                   help=f"samples per stride ({DEFAULT_GAIT_SAMPLES})")
+    g.add_argument("--derivative", choices=("analytic", "backward"), default="analytic",
+                   help="analytic derivatives or the paper's backward differences (eqs. 19-20)")
+    g.add_argument("--vary", help="sweep one design parameter: NAME=LO:STEP:HI or NAME=V1,V2,... "
+                                  "(e.g. ratio=30,50,100,160)")
+    p.add_argument("-o", "--output", required=True, metavar="OUTDIR", help="folder to write into")
+    common.add_quiet(p)
+    return p
+
+
+def run(args) -> int:
+    from exopin.gait.study import gait_study, parse_speeds, parse_vary, vary_study
+    from exopin.gait.torques import check_assist
+    from exopin.io import check_output_dir
+
+    check_output_dir(args.output, create=False)
+    check_assist(args.assist)
+    speeds = parse_speeds(args.speed)
+    vary = parse_vary(args.vary) if args.vary else None
+    make_legs = legs_builder(args)
+    legs = make_legs(None, None)
+    recorded = None
+    if args.gait_file:
+        from exopin.gait.recorded import read_gait
+
+        recorded = read_gait(args.gait_file, angle_unit=args.angle_unit, side=args.side,
+                             hip_reference=args.hip_reference, stride_time=args.stride_time,
+                             joints=("hip", "knee", "ankle") if legs_nv(legs) == 3 else ("hip", "knee"))
+    progress = False if args.quiet else None
+    study = gait_study(legs, speeds=speeds, recorded=recorded, average=args.strides == "mean",
+                       stature=args.subject_stature, body_mass=args.subject_mass, leg_length=args.leg_length,
+                       stride_time=args.stride_time, cadence=args.cadence, harmonics=args.harmonics,
+                       hip_reference=args.hip_reference, assist=args.assist, samples=args.samples,
+                       derivative=args.derivative, progress=progress)
+    if vary is not None:
+        make_legs(*[vary[0], vary[1][0]])  # a bad parameter fails before any work
+        study.vary = vary_study(make_legs, vary[0], vary[1], study, progress=progress)
+        study.vary_param = vary[0]
+    files = study.write(check_output_dir(args.output))
+    s = study.summary()
+    w = s[s["kind"] == "walking"]
+    for _, r in w.iterrows():
+        print(f"{r['speed']} {r['joint']}: walking peak {r['torque_peak']:.3g} N m, RMS {r['torque_rms']:.3g} N m, "
+              f"work +{r['work_positive']:.3g} / {r['work_negative']:.3g} J per stride")
+    print(f"wrote {', '.join(files)} to {args.output}")
+    return 0
+
+
+def legs_nv(legs) -> int:
+    from exopin.leg.model import as_leg
+
+    return as_leg(legs.exo).nv
+
+
+def legs_builder(args):
+    """``make_legs(param, value)``: the models of the design the options describe, one parameter changed."""
+    from exopin.cli import Common
+    from exopin.exceptions import DesignError
+    from exopin.gait.study import GaitLegs
+    from exopin.leg.model import load_model
+    from exopin.leg.variants import apply_params
+
+    if args.urdf is not None:
+        if Common.design_params(args):
+            raise DesignError("design options: give either a URDF file or design options, not both")
+        leg = load_model(args.urdf)
+
+        def from_urdf(param, value):
+            if param is not None:
+                raise DesignError("vary: a URDF file has no design parameters to vary; use the design options")
+            return GaitLegs(leg, None, leg.name)
+        return from_urdf
+    base = Common.design_from_args(args)
+
+    def make(param, value):
+        d = base if param is None else apply_params(base, {param: value})
+        return GaitLegs(load_model(d), None, d.name)
+    return make

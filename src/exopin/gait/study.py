@@ -1,0 +1,348 @@
+"""The gait study behind ``exopin gait``: one design, one child, one or five speeds (or a recording).
+
+:func:`gait_study` computes the torques of every stride (:mod:`exopin.gait.torques`);
+:meth:`GaitStudy.write` writes ``gait.csv``, ``summary.csv``, the figures and
+``report.md`` / ``report.html`` into a folder, each atomically. :func:`vary_study` sweeps one
+design parameter.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import pandas as pd
+
+from exopin.exceptions import GaitError
+from exopin.gait.fourier import DEFAULT_HARMONICS
+from exopin.gait.normative import CITATION, SPEEDS, NormativeGait, normative_gait
+from exopin.gait.stride import leg_length as _leg_length
+from exopin.gait.torques import KINDS, SUMMARY_METRICS, WALKING_NOTE, GaitTorques, check_assist, gait_torques
+from exopin.gait.trajectory import GaitTrajectory, derivative_peaks, normative_trajectory
+
+DEFAULT_GAIT_SAMPLES = 200
+FIGURES = {"angles": "angles.png", "torques": "torques.png", "power": "power.png"}
+
+
+@dataclass(frozen=True)
+class GaitLegs:
+    """The models of one design: the exoskeleton alone, and with the passive leg (or None).
+
+    Attributes:
+        exo: :class:`~exopin.leg.model.LegModel` of the device alone (interaction, walking).
+        air: the device with the child's leg (in-air assist), or None without human segments.
+        name: design name.
+        notes: what the models assume (e.g. an adult segment table scaled to a child).
+    """
+
+    exo: object
+    air: object | None
+    name: str
+    notes: tuple[str, ...] = ()
+
+
+def parse_speeds(text: str | float | Sequence) -> tuple:
+    """``"free"``, ``"all"``, ``"slow,fast"`` or a speed in m/s (``"1.1"``)."""
+    if isinstance(text, (int, float)) and not isinstance(text, bool):
+        return (float(text),)
+    if not isinstance(text, str):
+        return tuple(text)
+    if text == "all":
+        return SPEEDS
+    out = []
+    for part in text.split(","):
+        part = part.strip().removesuffix("m/s")
+        try:
+            out.append(float(part))
+        except ValueError:
+            if part not in SPEEDS:
+                raise GaitError(f"speed: must be one of {', '.join(SPEEDS)}, all, or a speed in m/s, got {part!r}")
+            out.append(part)
+    return tuple(out)
+
+
+@dataclass
+class GaitStudy:
+    """Everything ``exopin gait`` reports.
+
+    Attributes:
+        results: one :class:`~exopin.gait.torques.GaitTorques` per stride (speed or recorded stride).
+        legs: the models.
+        subject: stature [m], body mass [kg], leg length [m] (None where not given).
+        assist, hip_reference, harmonics, samples, derivative: the options.
+        normatives: the normative stride behind each result (for the moments), or None.
+        source: ``"schwartz2008"`` or the recording's file name.
+        vary: a :func:`vary_study` table, or None; vary_param its parameter.
+    """
+
+    results: list[GaitTorques]
+    legs: GaitLegs
+    subject: dict
+    assist: float
+    hip_reference: str
+    harmonics: int
+    samples: int
+    derivative: str
+    normatives: list = field(default_factory=list)
+    source: str = "schwartz2008"
+    vary: pd.DataFrame | None = None
+    vary_param: str | None = None
+
+    def frame(self) -> pd.DataFrame:
+        """gait.csv: every stride's rows."""
+        return pd.concat([r.frame() for r in self.results], ignore_index=True)
+
+    def summary(self) -> pd.DataFrame:
+        """summary.csv: one row per speed x joint x kind."""
+        return pd.concat([r.summary() for r in self.results], ignore_index=True)
+
+    def figures(self) -> dict:
+        """name -> matplotlib Figure."""
+        from exopin.gait import figures as F
+
+        figs = {"angles": F.angles_figure(self.results), "torques": F.torques_figure(self.results),
+                "power": F.power_figure(self.results)}
+        if self.vary is not None:
+            figs["vary"] = F.vary_figure(self.vary, self.vary_param)
+        return figs
+
+    # -- the report ---------------------------------------------------------------------------
+    def assumptions(self) -> list[str]:
+        """Every assumption the numbers rest on, one sentence each."""
+        r0 = self.results[0]
+        tr = r0.trajectory
+        hip = ("the data's hip angle, thigh relative to the pelvis" if self.hip_reference == "pelvis"
+               else "the thigh's angle to the vertical, hip flexion minus anterior pelvic tilt (a trainer that holds "
+                    "the pelvis upright)")
+        out = [
+            f"Gait data: {CITATION}." if self.source == "schwartz2008" else
+            f"Gait: recorded in {self.source}; walking moments from Schwartz 2008 ({CITATION}).",
+            f"Hip angle: {hip}.",
+            f"Each joint's curve is a least-squares Fourier series of {self.harmonics} harmonics through the "
+            f"samples of the cycle (exactly periodic, analytic derivatives); fit residuals are in the table below.",
+            f"Derivatives: {self.derivative} ({'exact derivatives of the series' if self.derivative == 'analytic' else 'the paper' + chr(39) + 's backward differences, eqs. 19-20'}); "
+            f"{self.samples} samples per stride, t = k T / n from foot contact.",
+            "Stride period: " + "; ".join(sorted({f"{r.speed}: {r.trajectory.period.describe()}" for r in self.results})) + ".",
+            "Leg length (Hof scaling) = thigh + shank + ankle height; unless measured, fractions 0.245, 0.246 and "
+            "0.039 of stature (Drillis and Contini, in Winter 2009)." if tr.period.source == "hof" else
+            "Stride period given or recorded (no Hof scaling).",
+            "A speed in m/s is placed between the two neighbouring classes on Hof's dimensionless speed "
+            "v / sqrt(g l); the curves, events and cadence are interpolated linearly (an approximation)."
+            if any(isinstance(n_.speed, str) and n_.speed.endswith("m/s") for n_ in self.normatives if n_ is not None)
+            else "Speed classes as in the data (very_slow ... very_fast on Hof's dimensionless speed).",
+            "Interaction torque: inverse dynamics of the exoskeleton alone along the child's motion, reflected "
+            "inertia Je and friction included (what an unpowered device costs the child, or what a transparent "
+            "controller must cancel).",
+            "In-air torque: exoskeleton + passive leg, no ground (the paper's setting).",
+            f"Walking: the {WALKING_NOTE}; assist = {self.assist:g} of the moment; the moments are the data's "
+            "internal moments (extensor / plantarflexor positive) with the sign changed to exopin's convention "
+            "(torque positive towards flexion / dorsiflexion), interpolated linearly between the 51 samples.",
+            "Power P = tau qd (positive: the device does work on the leg); positive and negative work per stride by "
+            "the rectangle rule over the uniform periodic samples (the trapezoidal rule for a periodic integrand).",
+            "The pelvis is fixed (a trainer); no ground reaction acts on the model itself.",
+        ]
+        notes = []
+        for r in self.results:
+            for n in r.notes[1:]:
+                if n not in notes and not n.startswith(WALKING_NOTE):
+                    notes.append(n)
+        out += [n[0].upper() + n[1:] + "." for n in notes]
+        out += [n if n.endswith(".") else n + "." for n in self.legs.notes]
+        return out
+
+    def fit_table(self) -> pd.DataFrame:
+        """Fit residual per stride and joint [deg]."""
+        rows = []
+        for r in self.results:
+            for j, f in zip(r.trajectory.joints, r.trajectory.fits):
+                rows.append({"stride": r.speed, "joint": j, "harmonics": f.harmonics,
+                             "rms_deg": f.rms_deg, "max_deg": f.max_deg})
+        return pd.DataFrame(rows)
+
+    def derivative_table(self) -> pd.DataFrame:
+        """What the derivative rule does to the peaks (first stride)."""
+        tr = self.results[0].trajectory
+        return pd.DataFrame(derivative_peaks(tr, self.samples))
+
+    def per_distance(self) -> pd.DataFrame | None:
+        """Work per 100 m of walking (normative speeds with a leg length): strides per 100 m = 100 / (2 s_hat l)."""
+        ell = self.subject.get("leg_length")
+        if ell is None:
+            return None
+        rows = []
+        for r, g in zip(self.results, self.normatives):
+            if g is None:
+                continue
+            strides = 100.0 / (2.0 * g.step_hat * ell)
+            for _, s in r.summary().iterrows():
+                rows.append({"speed": r.speed, "joint": s["joint"], "kind": s["kind"], "strides_per_100m": strides,
+                             "work_positive_per_100m": s["work_positive"] * strides,
+                             "work_negative_per_100m": s["work_negative"] * strides})
+        return pd.DataFrame(rows) if rows else None
+
+    def blocks(self) -> list:
+        """The report's blocks (exopin.paper.report)."""
+        from exopin.paper.report import Block
+
+        subj = self.subject
+        who = ", ".join(f"{k.replace('_', ' ')} {v:g} {u}" for k, u in (("stature", "m"), ("body_mass", "kg"),
+                                                                       ("leg_length", "m"))
+                        if (v := subj.get(k)) is not None)
+        b = [Block("text", f"Design {self.legs.name}; child: {who or 'not given'}; "
+                           f"strides: {', '.join(r.speed for r in self.results)}; assist = {self.assist:g}."),
+             Block("heading", "Assumptions"), Block("list", self.assumptions()),
+             Block("heading", "Summary (one row per stride x joint x kind; SI units)"),
+             Block("table", self.summary())]
+        pdist = self.per_distance()
+        if pdist is not None:
+            b += [Block("heading", "Work per 100 m of walking"),
+                  Block("text", "Strides per 100 m = 100 m / (2 x dimensionless step length x leg length)."),
+                  Block("table", pdist)]
+        b += [Block("heading", "Fit of the cycle samples"), Block("table", self.fit_table()),
+              Block("heading", "What the derivative rule does to the peaks"),
+              Block("text", f"Peak |qd| [rad/s] and |qdd| [rad/s^2] of {self.results[0].speed} with exact derivatives "
+                            f"of the series and with the paper's backward differences at {self.samples} samples."),
+              Block("table", self.derivative_table()),
+              Block("heading", "Along the gait cycle"),
+              Block("figure", FIGURES["angles"], caption="Joint angles: the fitted series, the data and +-1 SD; "
+                                                         "dotted: foot off (stance | swing)."),
+              Block("figure", FIGURES["torques"], caption="Interaction, in-air and walking torque per joint."),
+              Block("figure", FIGURES["power"], caption="Power of each torque kind per joint.")]
+        if self.vary is not None:
+            b += [Block("heading", f"Design sweep: {self.vary_param}"),
+                  Block("figure", "vary.png", caption=f"Peak / RMS torque and work per stride against {self.vary_param}."),
+                  Block("table", self.vary)]
+        return b
+
+    def write(self, outdir: str | os.PathLike[str]) -> list[str]:
+        """Write every output into ``outdir`` (created if missing); returns the file names."""
+        from exopin.gait.figures import png
+        from exopin.io import atomic_write, check_output_dir, table_bytes
+        from exopin.paper.report import to_html, to_markdown
+
+        out = check_output_dir(outdir)
+        files: dict[str, bytes] = {"gait.csv": table_bytes(self.frame()), "summary.csv": table_bytes(self.summary())}
+        for name, fig in self.figures().items():
+            files[FIGURES.get(name, f"{name}.png")] = png(fig)
+        if self.vary is not None:
+            files["vary.csv"] = table_bytes(self.vary)
+        title = "exopin gait: torques along a child's gait cycle"
+        blocks = self.blocks()
+        files["report.md"] = to_markdown(title, blocks).encode()
+        files["report.html"] = to_html(title, blocks).encode()
+        for name, data in files.items():
+            atomic_write(out / name, data)
+        return list(files)
+
+
+def _joints_for(legs: GaitLegs) -> tuple[str, ...]:
+    from exopin.leg.model import as_leg
+
+    return ("hip", "knee", "ankle") if as_leg(legs.exo).nv == 3 else ("hip", "knee")
+
+
+def gait_study(legs: GaitLegs, *, speeds=("free",), recorded=None, average: bool = True,
+               stature: float | None = None, body_mass: float | None = None, leg_length: float | None = None,
+               stride_time: float | None = None, cadence: float | None = None,
+               harmonics: int = DEFAULT_HARMONICS, hip_reference: str = "pelvis", assist: float = 1.0,
+               samples: int = DEFAULT_GAIT_SAMPLES, derivative: str = "analytic",
+               progress: bool | None = False) -> GaitStudy:
+    """Torques of a design along the normative strides of ``speeds`` (or a recording).
+
+    Args:
+        legs: the models (:class:`GaitLegs`).
+        speeds: speed classes and/or speeds in m/s (or ``"all"``); with ``recorded``, the one class whose
+            moments make the walking torque.
+        recorded: a :class:`~exopin.gait.recorded.RecordedGait`, or None for the normative data.
+        average: average a recording's strides (else one result per stride).
+        stature, body_mass, leg_length: the child (leg length from stature unless given).
+        stride_time, cadence: override Hof scaling (s; steps/min).
+        harmonics, hip_reference, assist, samples, derivative: see :mod:`exopin.gait.trajectory`.
+    """
+    from tqdm.auto import tqdm
+
+    a = check_assist(assist)
+    speeds = parse_speeds(speeds)
+    ell = leg_length if leg_length is not None else (_leg_length(stature) if stature is not None else None)
+    joints = _joints_for(legs)
+    items: list[tuple[GaitTrajectory, NormativeGait | None, str]] = []
+    if recorded is not None:
+        if len(speeds) != 1:
+            raise GaitError("speed: with a recorded gait give one speed class for the walking moments, not all")
+        g = normative_gait(speeds[0], leg_length=ell)
+        trajs = recorded.trajectories(average=average, harmonics=harmonics, stride_time=stride_time,
+                                      cadence=cadence, leg_length=ell, cadence_hat=g.cadence_hat)
+        for t in trajs:
+            items.append((t, g, t.label))
+        source = recorded.source
+    else:
+        for s in speeds:
+            g = normative_gait(s, leg_length=ell)
+            t = normative_trajectory(s, joints=joints, harmonics=harmonics, hip_reference=hip_reference,
+                                     leg_length=ell, stride_time=stride_time, cadence=cadence, gait=g)
+            items.append((t, g, g.speed))
+        source = "schwartz2008"
+    results = []
+    for t, g, label in tqdm(items, desc="gait", disable=progress is False, leave=False):
+        results.append(gait_torques(legs.exo, t, air_leg=legs.air, normative=g if body_mass is not None else None,
+                                    body_mass=body_mass, assist=a, n=samples, derivative=derivative, speed=label))
+    subject = {"stature": stature, "body_mass": body_mass, "leg_length": ell}
+    return GaitStudy(results, legs, subject, a, recorded.hip_reference if recorded is not None else hip_reference,
+                     harmonics, samples, derivative, [g for _, g, _ in items], source)
+
+
+def parse_vary(text: str) -> tuple[str, tuple[float, ...]]:
+    """``name=lo:step:hi`` (inclusive) or ``name=v1,v2,...`` -> (name with _ for -, values)."""
+    if not isinstance(text, str) or "=" not in text:
+        raise GaitError(f"vary: must be NAME=LO:STEP:HI or NAME=V1,V2,..., got {text!r}")
+    name, spec = text.split("=", 1)
+    name = name.strip().replace("-", "_")
+    try:
+        if ":" in spec:
+            lo, step, hi = (float(v) for v in spec.split(":"))
+            if not (math.isfinite(lo) and math.isfinite(hi) and math.isfinite(step) and step > 0 and hi >= lo):
+                raise ValueError
+            k = int(math.floor((hi - lo) / step + 1e-9))
+            if k > 200:
+                raise GaitError(f"vary: at most 201 values, got {k + 1} from {spec!r}")
+            values = tuple(lo + i * step for i in range(k + 1))
+        else:
+            values = tuple(float(v) for v in spec.split(","))
+            if not all(math.isfinite(v) for v in values):
+                raise ValueError
+    except ValueError:
+        raise GaitError(f"vary: values must be LO:STEP:HI (STEP > 0, HI >= LO) or a comma list of numbers, "
+                        f"got {spec!r}") from None
+    if not values:
+        raise GaitError(f"vary: no values in {spec!r}")
+    return name, values
+
+
+def vary_study(make_legs: Callable[[str, float], GaitLegs], param: str, values: Sequence[float],
+               study: GaitStudy, *, progress: bool | None = False) -> pd.DataFrame:
+    """Re-run the first stride of ``study`` for designs with ``param`` = each value.
+
+    Returns one row per value x joint x kind: ``param, value, joint, kind`` and the summary metrics.
+    """
+    from tqdm.auto import tqdm
+
+    r0 = study.results[0]
+    g0 = study.normatives[0] if study.normatives else None
+    rows = []
+    for v in tqdm(values, desc=f"vary {param}", disable=progress is False, leave=False):
+        legs = make_legs(param, v)
+        res = gait_torques(legs.exo, r0.trajectory, air_leg=legs.air,
+                           normative=g0 if r0.body_mass is not None else None, body_mass=r0.body_mass,
+                           assist=study.assist, n=study.samples, derivative=study.derivative, speed=r0.speed)
+        s = res.summary()
+        s.insert(0, "value", float(v))
+        s.insert(0, "param", param)
+        rows.append(s.drop(columns=["speed"]))
+    table = pd.concat(rows, ignore_index=True)
+    return table[["param", "value", "joint", "kind", *SUMMARY_METRICS]]
+
+
+__all__ = ["GaitLegs", "GaitStudy", "gait_study", "vary_study", "parse_vary", "parse_speeds", "KINDS",
+           "DEFAULT_GAIT_SAMPLES"]

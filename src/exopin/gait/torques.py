@@ -1,0 +1,208 @@
+r"""Torques along a gait cycle: interaction, in-air assist and (approximate) walking assistance.
+
+Along a stride :math:`q(t)` (a :class:`~exopin.gait.trajectory.GaitTrajectory`) three
+torques per joint, each eq. 3 of the paper evaluated by
+:func:`~exopin.dynamics.inverse.inverse_dynamics` (RNEA with armature :math:`J_e`, plus
+friction):
+
+* **interaction** :math:`\tau_I = \mathrm{ID}_{exo}(q, \dot q, \ddot q)`: the exoskeleton
+  alone, friction and reflected inertia included, moved along the child's motion: what the
+  child must push to move an unpowered device, or what a transparent controller cancels;
+* **air** :math:`\tau_A = \mathrm{ID}_{exo+leg}(q, \dot q, \ddot q)`: the device and the
+  passive leg in the air (no ground), the paper's setting;
+* **walking** :math:`\tau_W = \tau_I + a\, m_{body}\, \hat M(x)`: the device's own dynamics
+  plus the fraction ``assist`` :math:`a \in [0, 1]` of the normative net joint moment
+  (N m/kg, exopin's sign: :math:`\hat M = -M_{data}`) times the body mass, stance included.
+  **Adding the two is an approximation**: the data's moments come from children walking
+  without a device. The moments are interpolated linearly (periodically) between the 51
+  samples at the cycle fraction :math:`x = t/T` of each sample.
+
+Power :math:`P = \tau \dot q` (positive: the actuator does work on the leg); per stride the
+positive and negative work :math:`W_\pm = \int_0^T \max(\pm P, 0)\,dt` (signed: ``work_negative``
+is <= 0) by the rectangle rule on the uniform periodic samples, which for a periodic
+integrand is the trapezoidal rule.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from exopin.checks import check_number
+from exopin.dynamics.inverse import inverse_dynamics
+from exopin.dynamics.trajectory import DEFAULT_SAMPLES, Samples, check_samples
+from exopin.exceptions import GaitError, TrajectoryError
+from exopin.gait.normative import NormativeGait
+from exopin.gait.trajectory import GaitTrajectory
+
+KINDS = ("interaction", "air", "walking")
+GAIT_COLUMNS = ("speed", "cycle", "t", "joint", "q", "qd", "qdd", "tau_interaction", "tau_air", "tau_walking",
+                "power_interaction", "power_air", "power_walking")
+SUMMARY_METRICS = ("torque_peak", "torque_rms", "power_peak", "power_mean", "work_positive", "work_negative",
+                   "speed_peak", "stride_period")
+WALKING_NOTE = ("walking torque = device dynamics + assist x normative net joint moment x body mass: an "
+                "approximation (the moments were measured on children walking without a device)")
+
+
+def check_assist(assist) -> float:
+    """The assisted fraction of the human moment, in [0, 1]."""
+    return check_number(assist, param="assist", unit="", low=0.0, high=1.0, low_open=False, error=GaitError)
+
+
+def periodic_interp(cycle_data: np.ndarray, values: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Periodic linear interpolation of samples over [0, 1] (a closing sample at 1 is averaged with 0)."""
+    c = np.asarray(cycle_data, dtype=float)
+    v = np.asarray(values, dtype=float)
+    if np.isclose(c[-1], 1.0) and np.isclose(c[0], 0.0):
+        v = v.copy()
+        v[0] = 0.5 * (v[0] + v[-1])
+        c, v = c[:-1], v[:-1]
+    return np.interp(np.mod(x, 1.0), c, v, period=1.0)
+
+
+def _joint_map(leg_nv: int, traj: GaitTrajectory, what: str) -> tuple[int, ...]:
+    joints = traj.joints
+    if leg_nv == len(joints):
+        return tuple(range(leg_nv))
+    if leg_nv == 2 and len(joints) == 3:
+        return (0, 1)  # a leg without an ankle joint: hip and knee
+    raise TrajectoryError(f"{what}: the model has {leg_nv} joints, the gait drives {', '.join(joints)}"
+                          + ("; give an ankle angle or a model without an ankle joint" if leg_nv == 3 else ""))
+
+
+def work_per_stride(power: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(W+, W-)`` [J] per column of uniform periodic power samples over one period ``period``."""
+    p = np.asarray(power, dtype=float)
+    dt = period / p.shape[0]
+    return np.sum(np.maximum(p, 0.0), axis=0) * dt, np.sum(np.minimum(p, 0.0), axis=0) * dt
+
+
+@dataclass(frozen=True)
+class GaitTorques:
+    """The torques of one stride.
+
+    Attributes:
+        trajectory: the stride.
+        samples: joint states of the model's joints, (n, nv).
+        joints: the model's joint names (hip, knee[, ankle]).
+        cycle: cycle fraction of each sample, (n,).
+        tau: kind -> (n, nv) [N m] (:data:`KINDS`).
+        assist: the assisted fraction of the human moment.
+        body_mass: [kg], None without normative moments.
+        human_moment: ``m_body M_hat`` at the samples [N m] (before ``assist``), or None.
+        speed: the label of the rows (speed class, m/s, or the file).
+        notes: what the numbers assume.
+    """
+
+    trajectory: GaitTrajectory
+    samples: Samples
+    joints: tuple[str, ...]
+    cycle: np.ndarray
+    tau: dict
+    assist: float
+    body_mass: float | None
+    human_moment: np.ndarray | None
+    speed: str
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def period(self) -> float:
+        """Stride period [s]."""
+        return self.trajectory.period.period
+
+    def power(self, kind: str) -> np.ndarray:
+        """``P = tau qd`` [W], (n, nv)."""
+        return self.tau[kind] * self.samples.qd
+
+    def work(self, kind: str) -> tuple[np.ndarray, np.ndarray]:
+        """Positive and negative work per stride [J] per joint."""
+        return work_per_stride(self.power(kind), self.period)
+
+    def frame(self) -> pd.DataFrame:
+        """One row per sample x joint, columns :data:`GAIT_COLUMNS` (SI; ``cycle`` in 0...1)."""
+        n, nv = self.samples.q.shape
+        cols = {"speed": np.full(n * nv, self.speed, dtype=object),
+                "cycle": np.repeat(self.cycle, nv), "t": np.repeat(self.samples.t, nv),
+                "joint": np.tile(np.array(self.joints, dtype=object), n),
+                "q": self.samples.q.reshape(-1), "qd": self.samples.qd.reshape(-1),
+                "qdd": self.samples.qdd.reshape(-1)}
+        for k in KINDS:
+            cols[f"tau_{k}"] = self.tau[k].reshape(-1)
+        for k in KINDS:
+            cols[f"power_{k}"] = self.power(k).reshape(-1)
+        return pd.DataFrame(cols, columns=list(GAIT_COLUMNS))
+
+    def summary(self) -> pd.DataFrame:
+        """One row per joint x kind: ``speed, joint, kind`` and :data:`SUMMARY_METRICS`."""
+        rows = []
+        speed = np.max(np.abs(self.samples.qd), axis=0)
+        for i, j in enumerate(self.joints):
+            for k in KINDS:
+                tau = self.tau[k][:, i]
+                p = self.power(k)[:, i]
+                wp, wn = work_per_stride(p[:, None], self.period)
+                rows.append({"speed": self.speed, "joint": j, "kind": k,
+                             "torque_peak": float(np.max(np.abs(tau))), "torque_rms": float(np.sqrt(np.mean(tau**2))),
+                             "power_peak": float(np.max(np.abs(p))), "power_mean": float(np.mean(p)),
+                             "work_positive": float(wp[0]), "work_negative": float(wn[0]),
+                             "speed_peak": float(speed[i]), "stride_period": self.period})
+        return pd.DataFrame(rows, columns=["speed", "joint", "kind", *SUMMARY_METRICS])
+
+
+def gait_torques(exo_leg, traj: GaitTrajectory, *, air_leg=None, normative: NormativeGait | None = None,
+                 body_mass: float | None = None, assist: float = 1.0, n: int = DEFAULT_SAMPLES,
+                 derivative: str = "analytic", speed: str | None = None) -> GaitTorques:
+    """The three torques of a stride (module docstring).
+
+    Args:
+        exo_leg: the exoskeleton alone (a :class:`~exopin.leg.model.LegModel`); gives ``interaction``.
+        traj: the stride.
+        air_leg: the exoskeleton with the passive human leg; None: a model without human segments,
+            ``air`` equals ``interaction`` (said in the notes).
+        normative: the normative stride whose moments make ``walking`` (with ``body_mass``); None:
+            ``walking`` equals ``interaction``.
+        body_mass: the child's body mass [kg].
+        assist: fraction of the human moment the device supplies, 0 ... 1.
+        n: samples per stride; derivative: ``analytic`` or ``backward`` (eqs. 19-20).
+        speed: the label of the rows (default: the trajectory's).
+    """
+    from exopin.leg.model import as_leg
+
+    a = check_assist(assist)
+    n = check_samples(n)
+    exo = as_leg(exo_leg)
+    idx = _joint_map(exo.nv, traj, "interaction")
+    full = traj.sample(n=n, derivative=derivative)
+    s = Samples(full.omega, full.t, full.q[:, idx], full.qd[:, idx], full.qdd[:, idx])
+    joints = tuple(traj.joints[i] for i in idx)
+    cycle = np.arange(n) / n
+    notes = [traj.describe()]
+    if len(idx) < traj.nv:
+        notes.append("the model has no ankle joint: the ankle angle is not driven")
+    tau_i = inverse_dynamics(exo, s).total
+    if air_leg is None:
+        tau_a = tau_i.copy()
+        notes.append("the model has no human segments: the in-air torque equals the interaction torque")
+    else:
+        air = as_leg(air_leg)
+        if air.nv != exo.nv:
+            raise TrajectoryError(f"air: the exoskeleton has {exo.nv} joints, exoskeleton + leg {air.nv}")
+        tau_a = inverse_dynamics(air, s).total
+    moment = None
+    if normative is not None:
+        if body_mass is None:
+            raise GaitError("subject_mass: the walking torque needs the child's body mass [kg]")
+        m = check_number(body_mass, param="subject_mass", unit="kg", low=0.0, high=300.0, error=GaitError)
+        moment = m * np.column_stack([periodic_interp(normative.cycle, normative.moments[j].mean, cycle)
+                                      for j in joints])
+        tau_w = tau_i + a * moment
+        notes.append(f"{WALKING_NOTE}; assist = {a:g}; body mass {m:g} kg; moments of schwartz2008 "
+                     f"{normative.speed}, sign -M (extensor/plantarflexor positive in the data)")
+    else:
+        tau_w = tau_i.copy()
+        notes.append("no normative moments: the walking torque equals the interaction torque")
+    return GaitTorques(traj, s, joints, cycle, {"interaction": tau_i, "air": tau_a, "walking": tau_w}, a,
+                       None if normative is None else float(body_mass), moment,
+                       speed if speed is not None else traj.label, tuple(notes))
