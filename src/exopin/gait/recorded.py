@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from exopin.exceptions import GaitError
-from exopin.gait.fourier import DEFAULT_HARMONICS
+from exopin.gait.fourier import DEFAULT_HARMONICS, FourierFit
 from exopin.gait.normative import HIP_REFERENCES, N_SAMPLES
 from exopin.gait.stride import StridePeriod, stride_period
 from exopin.gait.trajectory import GaitTrajectory, check_joints, fit_stride
@@ -101,11 +101,27 @@ class RecordedGait:
                                  cadence=cadence)
 
         if average:
-            x, mean, sd = self.mean_stride()
             d = float(np.mean(durations)) if all(v is not None for v in durations) else None
-            label = self.source if len(self.strides) == 1 else f"{self.source} (mean of {len(self.strides)} strides)"
-            return [fit_stride(x, mean, self.joints, period(d), harmonics=harmonics, label=label,
-                               hip_reference=self.hip_reference, sd_deg=sd, foot_off=self.foot_off)]
+            if len(self.strides) == 1:
+                s = self.strides[0]
+                return [fit_stride(s.cycle, s.angles_deg, self.joints, period(d), harmonics=harmonics,
+                                   label=self.source, hip_reference=self.hip_reference, foot_off=self.foot_off)]
+            # the mean stride: the mean of the strides' series (each fitted on its own samples, no resampling);
+            # its residual is against every stride's samples (stride-to-stride variation included)
+            each = [fit_stride(s.cycle, s.angles_deg, self.joints, period(None if d is None else d),
+                               harmonics=harmonics) for s in self.strides]
+            fits = []
+            for i in range(len(self.joints)):
+                a0 = float(np.mean([t.fits[i].a0 for t in each]))
+                a = np.mean([t.fits[i].a for t in each], axis=0)
+                b = np.mean([t.fits[i].b for t in each], axis=0)
+                f = FourierFit(a0, a, b, 0.0, 0.0)
+                r = np.concatenate([f(s.cycle) - s.angles_deg[:, i] for s in self.strides])
+                fits.append(FourierFit(a0, a, b, float(np.sqrt(np.mean(r * r))), float(np.max(np.abs(r)))))
+            x, mean, sd = self.mean_stride()
+            return [GaitTrajectory(self.joints, tuple(fits), each[0].period, x, mean,
+                                   f"{self.source} (mean of {len(self.strides)} strides)", self.hip_reference,
+                                   sd, self.foot_off)]
         return [fit_stride(s.cycle, s.angles_deg, self.joints, period(s.duration), harmonics=harmonics,
                            label=f"{self.source} stride {k + 1}", hip_reference=self.hip_reference,
                            foot_off=self.foot_off)
