@@ -34,6 +34,15 @@ def add_parser(sub, common):
                    help="m2 = ankle-factor x actuator mass + ankle-payload (1.5, the preset's m_ankle/m_knee)")
     g.add_argument("--ankle-payload", type=common.number("kg"), default=0.0, help="structure at the ankle [kg] (0)")
     common.add_trajectory_options(p)
+    gg = p.add_argument_group("gait (instead of a frequency band: rank along a child's stride)")
+    gg.add_argument("--gait", metavar="SPEED", help="speed class (very_slow ... very_fast) or m/s of Schwartz 2008's "
+                                                    "normative stride; needs --subject-stature (or --stride-time)")
+    gg.add_argument("--subject-stature", type=common.number("m"), help="child's stature [m] (Hof scaling)")
+    gg.add_argument("--subject-mass", type=common.number("kg"), help="child's body mass [kg] (walking moments)")
+    gg.add_argument("--stride-time", type=common.number("s"), help="stride period [s] (instead of Hof scaling)")
+    gg.add_argument("--assist", type=common.number(), default=1.0, help="fraction of the human moment, 0...1 (1)")
+    gg.add_argument("--gait-kind", choices=("walking", "interaction", "air"), default="walking",
+                    help="which torque is checked and ranked (walking; interaction without --subject-mass)")
     p.add_argument("--top", type=common.number(integer=True), default=10, help="designs to print (10)")
     p.add_argument("-o", "--output", default="selection.csv", help="ranking CSV to write (selection.csv)")
     p.add_argument("--plot", help="Pareto plot PNG to write (default: the CSV's name with .png)")
@@ -62,6 +71,8 @@ def run(args) -> int:
         print(gears.drop(columns=["description"]).to_string(index=False))
         print(f"{len(cat.combinations())} motor x gear x ratio combinations")
         return 0
+    if args.gait is not None:
+        return _run_gait(args, cat)
     band = parse_band(args.band)
     if args.top < 1:
         raise DesignError(f"top: must be a whole number >= 1, got {args.top}")
@@ -78,4 +89,35 @@ def run(args) -> int:
     print(sel.report(top=args.top), end="")
     sel.write(csv, plot)
     print(f"wrote {csv}" + (f" and {plot}" if plot is not None else ""))
+    return 0
+
+
+def _run_gait(args, cat) -> int:
+    from exopin.actuators.selection import Layout
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.exceptions import DesignError
+    from exopin.gait.normative import normative_gait
+    from exopin.gait.selection import gait_selection_report, select_for_gait
+    from exopin.gait.stride import leg_length
+    from exopin.gait.study import parse_speeds
+    from exopin.gait.trajectory import normative_trajectory
+    from exopin.io import check_output_path, write_table
+
+    if args.top < 1:
+        raise DesignError(f"top: must be a whole number >= 1, got {args.top}")
+    csv = check_output_path(args.output)
+    (speed,) = parse_speeds(args.gait)[:1]
+    ell = leg_length(args.subject_stature) if args.subject_stature is not None else None
+    g = normative_gait(speed, leg_length=ell)
+    traj = normative_trajectory(speed, joints=("hip", "knee"), leg_length=ell, stride_time=args.stride_time, gait=g)
+    kind = args.gait_kind if args.subject_mass is not None or args.gait_kind != "walking" else "interaction"
+    base = EXOROBOWALKER.with_lengths(thigh=args.thigh, shank=args.shank)
+    layout = Layout(base, knee_factor=args.knee_factor, knee_payload=args.knee_payload,
+                    ankle_factor=args.ankle_factor, ankle_payload=args.ankle_payload)
+    table = select_for_gait(traj, catalog=cat, layout=layout, normative=g if args.subject_mass is not None else None,
+                            body_mass=args.subject_mass, assist=args.assist, kind=kind, objective=args.objective,
+                            n=args.samples, derivative=args.derivative, progress=False if args.quiet else None)
+    print(gait_selection_report(table, traj, kind, args.objective, top=args.top), end="")
+    write_table(table, csv)
+    print(f"wrote {csv}")
     return 0
