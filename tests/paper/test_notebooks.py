@@ -43,6 +43,11 @@ ALLOWED = {
         "exopin.analysis.sweep": {"sweep", "frequency_markers"},
         "exopin.analysis.metrics": {"natural_frequencies"},
     },
+    "06_gait.ipynb": {
+        "exopin.leg.design": {"EXOROBOWALKER"},
+        "exopin.gait": {"gait_speeds", "normative_gait", "normative_trajectory"},
+        "exopin.gait.torques": {"gait_torques"},
+    },
 }
 
 
