@@ -15,7 +15,7 @@ every frequency computed by
 a. ``plain_loop``: the obvious Python loop, one ``pin.rnea`` per sample (with the
    armature), plus the friction of eq. 2 and ``exopin.analysis.metrics.period_metrics``;
 b. ``rnea_in_parallel``: ``pin.rneaInParallel`` over all samples of a design, one
-   ``pin.ModelPool`` per design (:mod:`exopin.dynamics.inverse.parallel`);
+   ``pin.ModelPool`` per design (:mod:`exopin.dynamics.parallel`);
 c. ``regressor``: exopin's regressor engine (:func:`exopin.analysis.sweep.evaluate`, the default);
 d. ``numpy_closed_form``: eqs. 10-13 of the paper written out in vectorised NumPy
    (in this file), with the same cache-blocked reductions as the engine, so the
@@ -134,10 +134,10 @@ def run_plain_loop(designs, w, n, budget):
     """(a) one pin.rnea per sample (armature included), friction, period_metrics."""
     import pinocchio as pin
 
-    from exopin.dynamics.inverse.regressor import kinematic_model
+    from exopin.dynamics import kinematic_model
     from exopin.leg.friction import friction_torque
     from exopin.analysis.metrics import METRICS, period_metrics
-    from exopin.dynamics.inverse.trajectory import PaperSwing
+    from exopin.dynamics.trajectory import PaperSwing
 
     phase = PaperSwing().phase_samples(n, "analytic")
     out = {m: np.empty((len(designs), len(w), 2)) for m in METRICS}
@@ -165,11 +165,11 @@ def run_plain_loop(designs, w, n, budget):
 
 
 def run_parallel(designs, w, n, budget):
-    """(b) rneaInParallel, one ModelPool per design (exopin.dynamics.inverse.parallel)."""
-    from exopin.dynamics.inverse.regressor import kinematic_model
+    """(b) rneaInParallel, one ModelPool per design (exopin.dynamics.parallel)."""
+    from exopin.dynamics import kinematic_model
     from exopin.analysis.metrics import METRICS
-    from exopin.dynamics.inverse.parallel import ParallelRNEA, default_threads, period_metrics_parallel
-    from exopin.dynamics.inverse.trajectory import PaperSwing
+    from exopin.dynamics.parallel import ParallelRNEA, default_threads, period_metrics_parallel
+    from exopin.dynamics.trajectory import PaperSwing
 
     phase = PaperSwing().phase_samples(n, "analytic")
     threads = default_threads()
@@ -198,9 +198,9 @@ def run_regressor(designs, w, n, budget):
 
 def run_regressor_threads(designs, w, n, budget):
     """(c) with the engine's blocks spread over the CPUs (engine.METRIC_THREADS = None; default 1)."""
-    import exopin.dynamics.inverse.regressor
+    import exopin.dynamics.regressor
 
-    exopin.dynamics.inverse.regressor.METRIC_THREADS = None
+    exopin.dynamics.regressor.METRIC_THREADS = None
     return run_regressor(designs, w, n, budget)
 
 
@@ -217,7 +217,7 @@ def run_design_map(designs, w, n, budget, kx=50, ky=50):
 
 def _stats_block(t, s1, ww, n, ideal_p2p, out, ds, ws):
     """The engine's reductions on a (d, w, nv, n) torque block (the same function)."""
-    from exopin.dynamics.inverse.regressor import reduce_block
+    from exopin.dynamics import reduce_block
 
     reduce_block(t, s1, ww, ideal_p2p, out, ds, ws)
 
@@ -232,7 +232,7 @@ def run_closed_form(designs, w, n, budget):
     distinct (m1, m2, l1, l2, g), as the engine does.
     """
     from exopin.analysis.metrics import METRICS
-    from exopin.dynamics.inverse.trajectory import PaperSwing
+    from exopin.dynamics.trajectory import PaperSwing
 
     t0 = time.perf_counter()
     ph = PaperSwing().phase_samples(n, "analytic")

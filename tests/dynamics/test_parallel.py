@@ -71,12 +71,12 @@ def test_rnea_in_parallel_includes_the_armature(designs, rng):
 
 def test_parallel_rejects_bad_input(designs):
     from exopin.dynamics.regressor import kinematic_model
-    from exopin.exceptions import TrajectoryError
+    from exopin.exceptions import ParameterError, TrajectoryError
     from exopin.dynamics.parallel import ParallelRNEA, check_threads
 
     model = kinematic_model(designs[0]).model
     for bad in (0, -1, 2.5, True, "2", 5000):
-        with pytest.raises(TrajectoryError, match="nthreads"):
+        with pytest.raises(ParameterError, match="nthreads"):
             check_threads(bad)
     rnea = ParallelRNEA(model, 1)
     with pytest.raises(TrajectoryError, match="states"):

@@ -58,12 +58,13 @@ import pandas as pd
 import pinocchio as pin
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign, check_name
-from exopin.dynamics.regressor import design_params
+from exopin.dynamics import design_params
 from exopin.exceptions import DesignError, ExopinWarning, IdentificationError
 from exopin.leg.friction import FrictionLaw
-from exopin.leg.model import LegModel, load_model
+from exopin.leg.model import JOINT_ROLES, LegModel, load_model
 
-JOINTS = ("hip", "knee")
+JOINTS = JOINT_ROLES
+"""The two actuated joints (:data:`exopin.leg.model.JOINT_ROLES`)."""
 PARAMETERS = ("m1", "m2", "Je_hip", "Je_knee", "tau_c_hip", "tau_c_knee", "b_hip", "b_knee")
 """The identified parameters, in column order of the regressor."""
 UNITS = {"m1": "kg", "m2": "kg", "Je_hip": "kg m^2", "Je_knee": "kg m^2", "tau_c_hip": "N m",
@@ -582,7 +583,7 @@ def synthetic_log(design: LegDesign = EXOROBOWALKER, omegas: Sequence[float] = (
         Columns ``t, q_hip, q_knee, [qd_*, qdd_*,] tau_hip, tau_knee``.
     """
     from exopin.dynamics.inverse import inverse_dynamics
-    from exopin.dynamics.trajectory import PaperSwing, Samples
+    from exopin.dynamics.trajectory import PaperSwing
 
     traj = PaperSwing() if trajectory is None else trajectory
     leg = load_model(design)
@@ -590,12 +591,9 @@ def synthetic_log(design: LegDesign = EXOROBOWALKER, omegas: Sequence[float] = (
     t0 = 0.0
     for w in omegas:
         t = np.arange(0.0, periods * 2.0 * math.pi / w, 1.0 / rate)
-        phi = w * t
-        cols = [jm.evaluate(phi) for jm in traj.joints]
-        q = np.stack([c[0] for c in cols], axis=1)
-        qd = w * np.stack([c[1] for c in cols], axis=1)
-        qdd = w * w * np.stack([c[2] for c in cols], axis=1)
-        tau = inverse_dynamics(leg, Samples(float(w), t, q, qd, qdd)).total
+        s = traj.at_times(w, t)
+        q, qd, qdd = s.q, s.qd, s.qdd
+        tau = inverse_dynamics(leg, s).total
         parts.append((t + (0.0 if restart_time else t0), q, qd, qdd, tau))
         t0 += t[-1] + 1.0 / rate
     t = np.concatenate([p[0] for p in parts])

@@ -46,10 +46,12 @@ from exopin.leg.design import EXOROBOWALKER, NAME_PATTERN, LegDesign
 from exopin.exceptions import DesignError, TrajectoryError
 from exopin.io import atomic_write, check_output_path, write_table
 from exopin.analysis.metrics import METRICS
+from exopin.leg.model import JOINT_ROLES
 from exopin.analysis.sweep import SweepResult, evaluate
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES, PaperSwing, check_omega, check_samples
 
-JOINTS = ("hip", "knee")
+JOINTS = JOINT_ROLES
+"""The two actuated joints (:data:`exopin.leg.model.JOINT_ROLES`)."""
 OBJECTIVES: dict[str, str] = {
     "power_mean_abs": "W", "power_rms": "W", "power_peak": "W", "power_mean": "W",
     "torque_rms": "N m", "torque_peak": "N m", "torque_p2p": "N m", "magnitude_db": "dB",

@@ -20,7 +20,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pinocchio as pin
 
 from exopin.leg.model import LegModel
 
@@ -44,34 +43,74 @@ def magnitude_db(tau: np.ndarray, tau_hat: np.ndarray, axis: int = -2) -> np.nda
         return 20.0 * np.log10(num / den)
 
 
+def reduce_period(t: np.ndarray, s1: np.ndarray, ww, ideal_p2p: np.ndarray,
+                  metrics=METRICS) -> dict[str, np.ndarray]:
+    r"""The one reduction of torque samples to :data:`METRICS` (samples on the last axis).
+
+    Every path that computes a metric comes here: :func:`period_metrics` (the reference
+    and parallel engines), the regressor engine's fused blocks
+    (:meth:`exopin.dynamics.regressor.Basis.metric_chunks`) and its one-curve minimum
+    search (:class:`exopin.dynamics.regressor.MetricCurve`).
+
+    Args:
+        t: torques, shape (..., n) with the n samples of one period last; **overwritten**
+            (it holds :math:`|P|/\omega` on return).
+        s1: the velocity factor, broadcast against ``t``: :math:`P = \omega\,(\tau s_1)`
+            (``dq/dphi`` with ``ww = omega``, or ``qd`` itself with ``ww = 1``).
+        ww: the frequencies, broadcast against ``t``'s leading axes (``t.shape[:-1]``).
+        ideal_p2p: the reference's peak-to-peak torque, the denominator of eq. 18
+            (``t.shape[:-1]``; only read for ``magnitude_db``).
+        metrics: the metrics to compute (default all).
+
+    Returns:
+        metric -> array of shape ``t.shape[:-1]``.
+    """
+    n = t.shape[-1]
+    want = set(metrics)
+    res: dict[str, np.ndarray] = {}
+    tmax, tmin = t.max(axis=-1), t.min(axis=-1)
+    if "magnitude_db" in want:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            res["magnitude_db"] = 20.0 * np.log10((tmax - tmin) / ideal_p2p)
+    if "torque_rms" in want:
+        res["torque_rms"] = np.sqrt(np.einsum("...k,...k->...", t, t) / n)
+    if "torque_peak" in want:
+        res["torque_peak"] = np.maximum(tmax, -tmin)
+    if "torque_p2p" in want:
+        res["torque_p2p"] = tmax - tmin
+    if want & set(POWER_STATISTICS):
+        np.multiply(t, s1, out=t)  # P / omega
+        if "power_mean" in want:
+            res["power_mean"] = ww * (t.sum(axis=-1) / n)
+        if "power_rms" in want:
+            res["power_rms"] = ww * np.sqrt(np.einsum("...k,...k->...", t, t) / n)
+        np.abs(t, out=t)
+        if "power_peak" in want:
+            res["power_peak"] = ww * t.max(axis=-1)
+        if "power_mean_abs" in want:
+            res["power_mean_abs"] = ww * (t.sum(axis=-1) / n)
+    return {m: res[m] for m in METRICS if m in want}
+
+
 def period_metrics(tau: np.ndarray, tau_hat: np.ndarray, qd: np.ndarray, axis: int = -2) -> dict[str, np.ndarray]:
-    """All :data:`METRICS` of torques ``tau`` (reference ``tau_hat``, velocities ``qd``)."""
-    power = tau * qd
-    abs_tau = np.abs(tau)
-    abs_p = np.abs(power)
-    return {
-        "magnitude_db": magnitude_db(tau, tau_hat, axis),
-        "torque_rms": np.sqrt(np.mean(tau * tau, axis=axis)),
-        "torque_peak": np.max(abs_tau, axis=axis),
-        "torque_p2p": p2p(tau, axis),
-        "power_rms": np.sqrt(np.mean(power * power, axis=axis)),
-        "power_peak": np.max(abs_p, axis=axis),
-        "power_mean_abs": np.mean(abs_p, axis=axis),
-        "power_mean": np.mean(power, axis=axis),
-    }
+    """All :data:`METRICS` of torques ``tau`` (reference ``tau_hat``, velocities ``qd``).
+
+    The samples lie along ``axis``; :func:`reduce_period` does the reduction."""
+    t = np.moveaxis(np.array(tau, dtype=float), axis, -1)
+    qd = np.moveaxis(np.broadcast_to(qd, np.shape(tau)), axis, -1)
+    return reduce_period(t, qd, 1.0, p2p(tau_hat, axis))
 
 
 def linearised_matrices(leg: LegModel, *, armature: bool = True, q0=None) -> tuple[np.ndarray, np.ndarray]:
-    """Mass matrix ``M(q0)`` (with or without Je) and stiffness ``K = dG/dq`` at ``q0`` (default hanging)."""
-    model = leg.model
-    data = model.createData()
-    q = np.zeros(model.nq) if q0 is None else np.asarray(q0, dtype=float)
-    M = pin.crba(model, data, q)
-    M = np.triu(M) + np.triu(M, 1).T
+    """Mass matrix ``M(q0)`` (with or without Je) and stiffness ``K = dG/dq`` at ``q0`` (default hanging).
+
+    :func:`exopin.dynamics.linear.linearise` without the damping (``K`` symmetrised there)."""
+    from exopin.dynamics.linear import linearise
+
+    M, K, _ = linearise(leg, q0)
     if not armature:
-        M = M - np.diag(model.armature)
-    K = pin.computeGeneralizedGravityDerivatives(model, data, q)
-    return M, np.array(K)
+        M = M - np.diag(leg.model.armature)
+    return M, K
 
 
 def natural_frequencies(leg: LegModel, *, armature: bool = True) -> np.ndarray:
@@ -84,8 +123,7 @@ def natural_frequencies(leg: LegModel, *, armature: bool = True) -> np.ndarray:
     import scipy.linalg
 
     M, K = linearised_matrices(leg, armature=armature)
-    Ks = 0.5 * (K + K.T)
-    ev = scipy.linalg.eigh(Ks, M, eigvals_only=True)
+    ev = scipy.linalg.eigh(K, M, eigvals_only=True)
     return np.sqrt(np.clip(np.sort(ev), 0.0, None))
 
 

@@ -270,13 +270,14 @@ def transparency_map(leg: LegModel | LegDesign | str | None = None, je=None, rat
     """
     import pandas as pd
 
+    from exopin.leg.design import J_FLANGE, J_HD, J_MOTOR
     from exopin.leg.friction import CSD20
 
     leg = as_leg(leg)
     leg.require_leg()
     design = leg.design
     law = design.hip.law if design is not None else CSD20
-    rotor = design.hip.rotor_inertia if design is not None else (1.81e-5 + 9e-6 + 2e-6)
+    rotor = design.hip.rotor_inertia if design is not None else (J_MOTOR + J_HD + J_FLANGE)
     je = np.linspace(0.0, 1.5, 61) if je is None else np.asarray(je, dtype=float)
     ratios = np.linspace(30.0, 200.0, 69) if ratios is None else np.asarray(ratios, dtype=float)
     for n in ratios:

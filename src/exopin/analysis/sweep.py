@@ -22,7 +22,7 @@ from exopin.dynamics.inverse import inverse_dynamics
 from exopin.dynamics.regressor import IDEAL_P2P, Basis, MetricCurve, Params, design_params, kinematics_key, model_params
 from exopin.exceptions import DesignError, TrajectoryError
 from exopin.analysis.metrics import METRICS, period_metrics, refine_minimum
-from exopin.leg.model import JOINT_ROLES, LegModel, load_model
+from exopin.leg.model import JOINT_ROLES, LegModel, as_leg
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES, PaperSwing, check_omega, check_samples
 
 ENGINES = ("regressor", "reference", "parallel")
@@ -153,10 +153,7 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
     # resolve URDF paths to models once; designs stay designs (grouped by kinematics)
     resolved: list[tuple[str, LegDesign | LegModel]] = []
     for name, it in pairs:
-        if isinstance(it, (LegDesign, LegModel)):
-            resolved.append((name, it))
-        else:
-            resolved.append((name, load_model(it)))
+        resolved.append((name, it if isinstance(it, LegDesign) else as_leg(it)))
     joint_names: tuple[str, ...] = ()
     for _, it in resolved:
         leg_nv = it.nv if isinstance(it, LegModel) else 2
@@ -174,7 +171,7 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
     if engine == "reference":
         bar = tqdm(total=len(resolved) * len(w), desc="sweep (reference)", unit="case", disable=disable)
         for i, (_, it) in enumerate(resolved):
-            leg = it if isinstance(it, LegModel) else load_model(it)
+            leg = as_leg(it)
             for j, wj in enumerate(w):
                 tr = inverse_dynamics(leg, phase.at(wj))
                 met = period_metrics(tr.total, tr.ideal, tr.samples.qd)
@@ -183,7 +180,7 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
                 bar.update(1)
         bar.close()
     elif engine == "parallel":  # rneaInParallel, one ModelPool per design (exopin.dynamics.parallel)
-        from exopin.dynamics.regressor import kinematic_model
+        from exopin.dynamics import kinematic_model
         from exopin.dynamics.parallel import evaluate_models
 
         bar = tqdm(total=len(resolved), desc="sweep (parallel)", unit="design", disable=disable)
@@ -219,8 +216,7 @@ def ideal_of(item: LegDesign | LegModel | str | os.PathLike) -> LegDesign | LegM
     """The ideal pendulum (Je = 0, no friction) of a design, model or URDF path."""
     if isinstance(item, LegDesign):
         return item.ideal()
-    leg = item if isinstance(item, LegModel) else load_model(item)
-    return leg.ideal()
+    return as_leg(item).ideal()
 
 
 def reference_p2p(reference, omegas, *, phase_trajectory=None, samples: int = DEFAULT_SAMPLES,

@@ -124,14 +124,14 @@ class Common:
     def leg_from_args(cls, args: argparse.Namespace, attr: str = "urdf"):
         """A LegModel from the URDF positional, or from the design options."""
         from exopin.exceptions import DesignError
-        from exopin.leg.model import load_model
+        from exopin.leg.model import as_leg
 
         path = getattr(args, attr, None)
         if path is not None:
             if cls.design_params(args):
                 raise DesignError("design options: give either a URDF file or design options, not both")
-            return load_model(path)
-        return load_model(cls.design_from_args(args))
+            return as_leg(path)
+        return as_leg(cls.design_from_args(args))
 
     @staticmethod
     def add_trajectory_options(p: argparse.ArgumentParser) -> None:

@@ -67,7 +67,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from exopin.exceptions import ExopinError, ValidationError
-from exopin.leg.model import LegModel, load_model
+from exopin.leg.model import LegModel, as_leg, load_model
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -699,13 +699,8 @@ def validate(source=None, omegas=DEFAULT_OMEGAS, n: int = 256, *, reference: boo
     Returns:
         one :class:`Comparison` per model.
     """
-    from exopin.leg.design import EXOROBOWALKER
-
     import_mujoco()
-    if isinstance(source, LegModel):
-        leg = source
-    else:
-        leg = load_model(EXOROBOWALKER if source is None else source)
+    leg = as_leg(source)
     out = [compare_swing(leg, omegas, n, solref=solref, solimp=solimp)]
     if reference:
         out.append(compare_swing(reference_leg(), omegas, n))

@@ -1,1 +1,41 @@
-"""Dynamics: trajectories, inverse dynamics (reference RNEA, regressor, parallel), linearisation, free swing."""
+"""Dynamics: trajectories, inverse dynamics (reference RNEA, regressor, parallel), linearisation, free swing.
+
+The folder's public API (what other folders and tools import; names load on first use):
+
+* :func:`kinematic_model` - a design's model without rendering its URDF (the template's
+  model with the design's lengths and body parameters; equal to ``load_model(design)``);
+* :func:`design_params` - a design's dynamic parameters in Pinocchio's ordering
+  (the columns of the joint-torque regressor);
+* :func:`crba` / :func:`mass_matrix` - the symmetric joint-space mass matrix;
+* :func:`linearise` - ``M, K, B`` about hanging;
+* :func:`default_threads` / :func:`check_threads` - the one thread-count rule.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_PUBLIC = {
+    "kinematic_model": "exopin.dynamics.regressor", "design_params": "exopin.dynamics.regressor",
+    "model_params": "exopin.dynamics.regressor", "Params": "exopin.dynamics.regressor",
+    "reduce_block": "exopin.dynamics.regressor",
+    "crba": "exopin.dynamics.inverse", "mass_matrix": "exopin.dynamics.inverse",
+    "inverse_dynamics": "exopin.dynamics.inverse", "linearise": "exopin.dynamics.linear",
+    "default_threads": "exopin.dynamics.threads", "check_threads": "exopin.dynamics.threads",
+}
+
+__all__ = sorted(_PUBLIC)
+
+
+def __getattr__(name: str) -> Any:
+    module = _PUBLIC.get(name)
+    if module is None:
+        raise AttributeError(f"module 'exopin.dynamics' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_PUBLIC))

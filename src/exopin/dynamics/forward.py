@@ -79,6 +79,7 @@ import pinocchio as pin
 from exopin.exceptions import SimulationError
 from exopin.leg.design import LegDesign
 from exopin.leg.model import LegModel, as_leg
+from exopin.dynamics.inverse import crba
 from exopin.checks import check_number
 from exopin.dynamics.linear import linear_modes
 
@@ -210,8 +211,7 @@ class _Dynamics:
         self.has_c = self.tc > 0
 
     def mass(self, q):
-        M = pin.crba(self.model, self.data, q)
-        return np.triu(M) + np.triu(M, 1).T
+        return crba(self.model, self.data, q)
 
     def accel(self, q, qd, stuck, sign):
         """``(qdd, F_c)`` for a mode: ``stuck`` mask, ``sign`` of sliding Coulomb joints."""

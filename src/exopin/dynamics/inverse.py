@@ -118,8 +118,16 @@ def inverse_dynamics(leg: LegModel, samples: Samples) -> Torques:
     return Torques(samples, inertial, coriolis, grav, viscous, coulomb, ideal)
 
 
+def crba(model: pin.Model, data: pin.Data, q) -> np.ndarray:
+    """``M(q)`` of a Pinocchio model, symmetric (``pin.crba`` fills only the upper triangle).
+
+    The one place exopin builds a mass matrix: :func:`mass_matrix`, the linearisation
+    (:func:`exopin.dynamics.linear.linearise`) and the free-swing integrator call it.
+    """
+    M = pin.crba(model, data, np.asarray(q, dtype=float))
+    return np.triu(M) + np.triu(M, 1).T
+
+
 def mass_matrix(leg: LegModel, q) -> np.ndarray:
     """Joint-space mass matrix M(q) including the armature (eq. 10)."""
-    data = leg.model.createData()
-    M = pin.crba(leg.model, data, np.asarray(q, dtype=float))
-    return np.triu(M) + np.triu(M, 1).T
+    return crba(leg.model, leg.model.createData(), q)

@@ -16,6 +16,7 @@ import pinocchio as pin
 from exopin.exceptions import SimulationError
 from exopin.leg.design import LegDesign
 from exopin.leg.model import LegModel, as_leg
+from exopin.dynamics.inverse import crba
 from exopin.checks import check_number
 
 _check = partial(check_number, error=SimulationError)
@@ -35,8 +36,7 @@ def linearise(leg: LegModel, q0=None) -> tuple[np.ndarray, np.ndarray, np.ndarra
     model = leg.model
     data = model.createData()
     q = np.zeros(model.nq) if q0 is None else np.asarray(q0, dtype=float)
-    M = pin.crba(model, data, q)
-    M = np.triu(M) + np.triu(M, 1).T
+    M = crba(model, data, q)
     K = np.array(pin.computeGeneralizedGravityDerivatives(model, data, q))
     K = 0.5 * (K + K.T)
     B = np.diag(np.asarray(model.damping, dtype=float))

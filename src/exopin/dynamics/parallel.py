@@ -22,7 +22,6 @@ equal the reference path's to rounding (tests check 1e-9 relative).
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -33,26 +32,11 @@ from exopin.leg.friction import friction_torque
 from exopin.analysis.metrics import METRICS, period_metrics
 from exopin.leg.model import LegModel
 from exopin.dynamics.trajectory import PhaseSamples
+from exopin.dynamics.threads import check_threads, default_threads  # noqa: F401  (public here too)
 
 MAX_BATCH = 1 << 16
 """Largest number of samples (columns) passed to one ``rneaInParallel`` call."""
 
-
-def default_threads() -> int:
-    """The number of CPUs this process may run on (at least 1)."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except (AttributeError, OSError):  # pragma: no cover - non-Linux
-        return max(1, os.cpu_count() or 1)
-
-
-def check_threads(nthreads: int | None) -> int:
-    """Validate a thread count (None: :func:`default_threads`)."""
-    if nthreads is None:
-        return default_threads()
-    if isinstance(nthreads, bool) or not isinstance(nthreads, (int, np.integer)) or not 1 <= nthreads <= 1024:
-        raise TrajectoryError(f"nthreads: must be an integer in [1, 1024], got {nthreads!r}")
-    return int(nthreads)
 
 
 @dataclass

@@ -23,7 +23,6 @@ the two agree to rounding (tests check 1e-9 relative).
 
 from __future__ import annotations
 
-import os
 from collections import OrderedDict
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
@@ -35,6 +34,7 @@ import pinocchio as pin
 from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.leg.model import LegModel, load_model
 from exopin.dynamics.trajectory import PhaseSamples
+from exopin.dynamics.threads import default_threads
 
 CHUNK_ELEMENTS = 4_000_000
 """Largest (designs x frequencies x samples x joints) block evaluated at once."""
@@ -87,11 +87,7 @@ def _metric_threads(threads: int | None) -> int:
     if threads is None:
         threads = METRIC_THREADS
     if threads is None:
-        try:
-            threads = len(os.sched_getaffinity(0))
-        except (AttributeError, OSError):  # pragma: no cover - non-Linux
-            threads = os.cpu_count() or 1
-        threads = min(4, threads)
+        threads = min(4, default_threads())
     return max(1, int(threads))
 
 
@@ -348,25 +344,13 @@ def reduce_block(t: np.ndarray, s1: np.ndarray, ww: np.ndarray, ideal_p2p: np.nd
     """Every metric of a torque block ``t`` (d, w, nv, n; overwritten) into ``out[m][ds, ws]``.
 
     ``s1`` is dq/dphi (nv, n), so ``t * s1`` is the power divided by omega; ``ww``
-    the frequencies (1, w, 1); ``ideal_p2p`` the reference's p2p (d, w, nv).
+    the frequencies (1, w, 1); ``ideal_p2p`` the reference's p2p (d, w, nv). The
+    reduction is :func:`exopin.analysis.metrics.reduce_period`.
     """
-    n = t.shape[-1]
-    tmax, tmin = t.max(axis=-1), t.min(axis=-1)
-    tsq = np.einsum("...k,...k->...", t, t)
-    np.multiply(t, s1, out=t)  # P / omega
-    psum = t.sum(axis=-1)
-    psq = np.einsum("...k,...k->...", t, t)
-    np.abs(t, out=t)
-    pabs, ppeak = t.sum(axis=-1), t.max(axis=-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        out["magnitude_db"][ds, ws] = 20.0 * np.log10((tmax - tmin) / ideal_p2p)
-    out["torque_rms"][ds, ws] = np.sqrt(tsq / n)
-    out["torque_peak"][ds, ws] = np.maximum(tmax, -tmin)
-    out["torque_p2p"][ds, ws] = tmax - tmin
-    out["power_rms"][ds, ws] = ww * np.sqrt(psq / n)
-    out["power_peak"][ds, ws] = ww * ppeak
-    out["power_mean_abs"][ds, ws] = ww * (pabs / n)
-    out["power_mean"][ds, ws] = ww * (psum / n)
+    from exopin.analysis.metrics import reduce_period
+
+    for m, v in reduce_period(t, s1, ww, ideal_p2p).items():
+        out[m][ds, ws] = v
 
 
 def evaluate_parts(phase: PhaseSamples, params: Params, inertial, coriolis, gravity, w) -> Batch:
@@ -448,24 +432,11 @@ class MetricCurve:
             vand = np.empty((len(w), 3))  # [w^2, w, 1]
             vand[:, 0], vand[:, 1], vand[:, 2] = w * w, w, 1.0
         t = (vand @ self.x).reshape(self.x.shape[:-2] + (len(w), self.nv, self.n))
-        m, n = self.metric, self.n
+        from exopin.analysis.metrics import p2p, reduce_period
+
+        m = self.metric
         if m == IDEAL_P2P:
-            return t[0].max(axis=-1) - t[0].min(axis=-1)
+            return p2p(t[0], axis=-1)
         if m == "magnitude_db":
-            amp = t.max(axis=-1) - t.min(axis=-1)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                return 20.0 * np.log10(amp[0] / amp[1])
-        if m == "torque_rms":
-            return np.sqrt(np.einsum("...k,...k->...", t, t) / n)
-        if m == "torque_peak":
-            return np.maximum(t.max(axis=-1), -t.min(axis=-1))
-        if m == "torque_p2p":
-            return t.max(axis=-1) - t.min(axis=-1)
-        p = t * (w[:, None, None] * self.s1)
-        if m == "power_rms":
-            return np.sqrt(np.einsum("...k,...k->...", p, p) / n)
-        if m == "power_peak":
-            return np.abs(p).max(axis=-1)
-        if m == "power_mean_abs":
-            return np.abs(p).mean(axis=-1)
-        return p.mean(axis=-1)  # power_mean
+            return reduce_period(t[0], self.s1, None, p2p(t[1], axis=-1), metrics=(m,))[m]
+        return reduce_period(t, self.s1, w[:, None], None, metrics=(m,))[m]

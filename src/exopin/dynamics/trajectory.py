@@ -187,6 +187,17 @@ class HarmonicTrajectory:
             s1, s2 = backward_phase_derivatives(q)
         return PhaseSamples(phi, q, s1, s2)
 
+    def at_times(self, omega: float, t) -> Samples:
+        r"""Joint states at times ``t`` [s] at frequency ``omega``: :math:`q(\omega t)`,
+        :math:`\dot q = \omega\,q'(\omega t)`, :math:`\ddot q = \omega^2 q''(\omega t)` (analytic)."""
+        t = np.asarray(t, dtype=float)
+        phi = omega * t
+        cols = [jm.evaluate(phi) for jm in self.joints]
+        q = np.stack([c[0] for c in cols], axis=1)
+        qd = omega * np.stack([c[1] for c in cols], axis=1)
+        qdd = omega * omega * np.stack([c[2] for c in cols], axis=1)
+        return Samples(float(omega), t, q, qd, qdd)
+
     def sample(self, omega: float, n: int = DEFAULT_SAMPLES, derivative: str = "analytic") -> Samples:
         """Joint states over one period at frequency ``omega`` [rad/s]."""
         return self.phase_samples(n, derivative).at(omega)

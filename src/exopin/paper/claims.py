@@ -18,7 +18,7 @@ import pandas as pd
 
 from exopin.leg.design import LegDesign
 from exopin.analysis.metrics import natural_frequencies
-from exopin.dynamics.regressor import kinematic_model
+from exopin.dynamics import kinematic_model
 from exopin.leg.model import load_model
 from exopin.paper.study import FigureData, StudyConfig
 

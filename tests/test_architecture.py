@@ -1,0 +1,58 @@
+"""The layout's rules, checked on the sources: no folder imports another folder's private names."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "exopin"
+
+
+def _folder(module: str) -> str:
+    """``exopin.dynamics.regressor`` -> ``dynamics``; top-level modules are their own folder."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else ""
+
+
+def _private(name: str) -> bool:
+    return name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
+
+
+def _violations() -> list[str]:
+    bad = []
+    for path in sorted(SRC.rglob("*.py")):
+        rel = path.relative_to(SRC.parent).with_suffix("")
+        module = ".".join(p for p in rel.parts if p != "__init__")
+        here = _folder(module) if path.parent != SRC else module
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            targets: list[tuple[str, str]] = []
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] == "exopin":
+                targets = [(node.module, a.name) for a in node.names]
+            elif isinstance(node, ast.Import):
+                targets = [(a.name, "") for a in node.names if a.name.split(".")[0] == "exopin"]
+            for mod, name in targets:
+                if _folder(mod) == here:
+                    continue
+                if any(_private(p) for p in mod.split(".")) or _private(name):
+                    bad.append(f"{path.relative_to(SRC)}:{node.lineno}: {mod} {name}".rstrip())
+    return bad
+
+
+def test_scanner_sees_a_private_import(tmp_path):
+    """The scan can fail: a private import planted in a copy of the tree is reported."""
+    import shutil
+
+    global SRC
+    copy = tmp_path / "exopin"
+    shutil.copytree(SRC, copy, ignore=shutil.ignore_patterns("__pycache__", "data"))
+    (copy / "analysis" / "planted.py").write_text("from exopin.dynamics.regressor import _metric_threads\n")
+    old, SRC = SRC, copy
+    try:
+        assert any("planted.py" in v for v in _violations())
+    finally:
+        SRC = old
+
+
+def test_no_module_imports_a_private_name_of_another_folder():
+    assert _violations() == []
