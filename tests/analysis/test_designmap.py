@@ -148,7 +148,7 @@ def test_ratios_outside_the_paper_warn_once():
 
 
 def test_plot_png_and_svg(tmp_path, small_map):
-    from exopin.analysis.designmap import plot_design_map
+    from exopin.plots.designmap import plot_design_map
     from exopin.exceptions import OutputError
 
     png = plot_design_map(small_map, tmp_path / "m.png")
@@ -164,7 +164,7 @@ def test_plot_png_and_svg(tmp_path, small_map):
 
 
 def test_plot_from_a_csv_read_back(tmp_path, small_map):
-    from exopin.analysis.designmap import plot_design_map
+    from exopin.plots.designmap import plot_design_map
     from exopin.io import write_table
 
     write_table(small_map, tmp_path / "map.csv")

@@ -10,7 +10,7 @@ import oracle as cf
 from conftest import leg_params, random_design
 from exopin.leg.design import EXOROBOWALKER
 from exopin.dynamics.inverse import inverse_dynamics
-from exopin.exceptions import DesignError, TrajectoryError
+from exopin.exceptions import DesignError, ParameterError, TrajectoryError
 from exopin.analysis.metrics import METRICS, period_metrics
 from exopin.leg.model import load_model
 from exopin.analysis.sweep import (DEFAULT_OMEGA, evaluate, frequency_markers, minimum_frequency, omega_grid, sweep,
@@ -182,7 +182,7 @@ def test_db_reference(omegas):
     (lambda: evaluate(EXOROBOWALKER, [1.0], trajectory=HarmonicTrajectory((JointMotion(),) * 3)), "3 joints"),
 ])
 def test_bad_sweep_input(call, match):
-    with pytest.raises((TrajectoryError, DesignError), match=match):
+    with pytest.raises((TrajectoryError, ParameterError, DesignError), match=match):
         call()
 
 

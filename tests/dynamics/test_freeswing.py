@@ -275,7 +275,7 @@ def test_cli_writes_the_free_swing_animation(tmp_path):
     import numpy as np
     import pandas as pd
 
-    from exopin.viewer import scene as viz
+    from exopin import viewer as viz
     from exopin.cli import main
 
     page = tmp_path / "free.html"

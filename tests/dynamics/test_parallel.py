@@ -219,8 +219,8 @@ def test_minimum_frequency_is_a_local_minimum_of_the_reference(designs):
 
 
 def test_unknown_engine_is_refused(designs):
-    from exopin.exceptions import TrajectoryError
+    from exopin.exceptions import ParameterError
     from exopin.analysis.sweep import evaluate
 
-    with pytest.raises(TrajectoryError, match="engine: must be one of regressor, reference, parallel"):
+    with pytest.raises(ParameterError, match="engine: must be one of regressor, reference, parallel"):
         evaluate(designs[:1], [1.0], engine="fast")

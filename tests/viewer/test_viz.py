@@ -1,4 +1,4 @@
-"""Tests of exopin.viewer.scene and ``exopin view``: the page, the animation, the server, a real browser."""
+"""Tests of exopin.viewer (scene, static page, live server) and ``exopin view``: the page, the animation, the server, a real browser."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import os
 import re
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -19,10 +20,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from exopin.viewer import scene as viz
+from exopin import viewer as viz
 from exopin.leg.design import EXOROBOWALKER
 from exopin.dynamics.inverse import inverse_dynamics
-from exopin.exceptions import ExopinError, TrajectoryError
+from exopin.exceptions import ExopinError, ParameterError, TrajectoryError
 from exopin.leg.model import load_model
 from exopin.dynamics.trajectory import PaperSwing
 from exopin.leg.urdf import render_urdf
@@ -150,7 +151,7 @@ def test_leg_swing_checks_its_arrays(swing):
         viz.LegSwing(leg, t, q, period=0.1)
     with pytest.raises(TrajectoryError, match="^swings:"):
         viz.swing_html([])
-    with pytest.raises(TrajectoryError, match="^normalize:"):
+    with pytest.raises(ParameterError, match="^normalize:"):
         viz.swing_html(swing, normalize="max")
 
 
@@ -364,7 +365,7 @@ def test_server_binds_loopback_only_and_stops(swing):
 
 
 def test_server_exits_when_its_parent_dies():
-    code = ("import os; from exopin.viewer import scene as viz; s = viz.MeshcatServer().start(); "
+    code = ("import os; from exopin import viewer as viz; s = viz.MeshcatServer().start(); "
             "print(s.pid, flush=True); os._exit(0)")  # no atexit, no stop()
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in (str(SRC), os.environ.get("PYTHONPATH")) if p))
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
@@ -382,7 +383,7 @@ def test_blocked_loopback_is_a_clear_error(monkeypatch):
         def bind(self, address):
             raise OSError(99, "Cannot assign requested address")
 
-    monkeypatch.setattr(viz.socket, "socket", Refusing)
+    monkeypatch.setattr(socket, "socket", Refusing)
     with pytest.raises(viz.ViewerError, match=r"^host: the loopback interface 127\.0\.0\.1 is not usable "
                                               r"\(Cannot assign requested address\)"):
         viz.MeshcatServer().start()
@@ -394,7 +395,7 @@ def test_unreachable_loopback_times_out(monkeypatch):
     def hang(*a, **k):
         raise socket.timeout("timed out")
 
-    monkeypatch.setattr(viz.socket, "create_connection", hang)
+    monkeypatch.setattr(socket, "create_connection", hang)
     with pytest.raises(viz.ViewerError, match=r"not usable \(timed out\)"):
         viz.check_loopback()
 

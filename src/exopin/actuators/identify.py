@@ -65,8 +65,11 @@ from exopin.leg.model import JOINT_ROLES, LegModel, load_model
 
 JOINTS = JOINT_ROLES
 """The two actuated joints (:data:`exopin.leg.model.JOINT_ROLES`)."""
-PARAMETERS = ("m1", "m2", "Je_hip", "Je_knee", "tau_c_hip", "tau_c_knee", "b_hip", "b_knee")
+IDENTIFIED = ("m1", "m2", "Je_hip", "Je_knee", "tau_c_hip", "tau_c_knee", "b_hip", "b_knee")
 """The identified parameters, in column order of the regressor."""
+PARAMETERS = IDENTIFIED
+"""Old name of :data:`IDENTIFIED`, kept for users (not the design variants'
+:data:`exopin.leg.variants.PARAMETERS`)."""
 UNITS = {"m1": "kg", "m2": "kg", "Je_hip": "kg m^2", "Je_knee": "kg m^2", "tau_c_hip": "N m",
          "tau_c_knee": "N m", "b_hip": "N m s/rad", "b_knee": "N m s/rad"}
 DERIVATIVE_RULES = ("central", "spline")
@@ -231,9 +234,9 @@ def read_log(source: str | os.PathLike[str] | pd.DataFrame, *, derivative: str =
         if c not in cols:
             raise IdentificationError(f"{_log_name(label)}: column {c!r} is missing (needs "
                                       f"{', '.join(REQUIRED_COLUMNS)}; optional qd_hip, qd_knee, qdd_hip, qdd_knee)")
-    if len(df) < 2 * len(PARAMETERS):
+    if len(df) < 2 * len(IDENTIFIED):
         raise IdentificationError(f"{_log_name(label)}: has {len(df)} samples; the fit needs at least "
-                                  f"{2 * len(PARAMETERS)}")
+                                  f"{2 * len(IDENTIFIED)}")
 
     def column(name: str) -> np.ndarray:
         try:
@@ -289,7 +292,7 @@ def unit_body_params(design: LegDesign) -> tuple[np.ndarray, np.ndarray]:
 
 
 def regressor(leg: LegModel, design: LegDesign, q, qd, qdd) -> np.ndarray:
-    """The identification regressor, shape (n, 2, 8), columns :data:`PARAMETERS`.
+    """The identification regressor, shape (n, 2, 8), columns :data:`IDENTIFIED`.
 
     ``tau[k] = A[k] @ theta`` for the parameter vector ``theta``.
     """
@@ -304,7 +307,7 @@ def regressor(leg: LegModel, design: LegDesign, q, qd, qdd) -> np.ndarray:
     for k in range(n):
         Y[k] = reg(model, data, q[k], qd[k], qdd[k])
     v1, v2 = unit_body_params(design)
-    A = np.zeros((n, 2, len(PARAMETERS)))
+    A = np.zeros((n, 2, len(IDENTIFIED)))
     A[:, :, 0] = Y[:, :, :10] @ v1
     A[:, :, 1] = Y[:, :, 10:] @ v2
     for j in range(2):
@@ -346,7 +349,7 @@ class Identification:
     def table(self) -> pd.DataFrame:
         """One row per parameter: estimate, std. error, relative std. error, unit, status."""
         rows = []
-        for p in PARAMETERS:
+        for p in IDENTIFIED:
             est, se = self.estimates[p], self.std_errors[p]
             status = "fixed" if p in self.fixed else ("at bound" if p in self.at_bound else "")
             rows.append({"parameter": p, "estimate": est, "std_error": se,
@@ -388,8 +391,8 @@ class Identification:
 def _check_fixed(fixed: Mapping[str, float] | None) -> dict[str, float]:
     out: dict[str, float] = {}
     for k, v in (fixed or {}).items():
-        if k not in PARAMETERS:
-            raise IdentificationError(f"fix: unknown parameter {k!r} (parameters: {', '.join(PARAMETERS)})")
+        if k not in IDENTIFIED:
+            raise IdentificationError(f"fix: unknown parameter {k!r} (parameters: {', '.join(IDENTIFIED)})")
         try:
             x = float(v)
         except (TypeError, ValueError):
@@ -397,7 +400,7 @@ def _check_fixed(fixed: Mapping[str, float] | None) -> dict[str, float]:
         if not math.isfinite(x) or x < 0:
             raise IdentificationError(f"fix: {k} must be a finite number >= 0 {UNITS[k]}, got {v!r}")
         out[k] = x
-    if len(out) == len(PARAMETERS):
+    if len(out) == len(IDENTIFIED):
         raise IdentificationError("fix: every parameter is fixed; nothing to identify")
     return out
 
@@ -428,7 +431,7 @@ def _excitation(log: Log, rows: np.ndarray, free: Sequence[str], deadband: float
                 if p in free:
                     missing.setdefault(text, []).append(p)
     if missing:
-        names = sorted({p for ps in missing.values() for p in ps}, key=PARAMETERS.index)
+        names = sorted({p for ps in missing.values() for p in ps}, key=IDENTIFIED.index)
         why = "; ".join(f"{k} ({', '.join(v)})" for k, v in missing.items())
         raise IdentificationError(
             f"{_log_name(log.source)}: cannot identify {', '.join(names)}: {why}. The joints must move in both "
@@ -465,15 +468,15 @@ def identify(log: Log | str | os.PathLike[str] | pd.DataFrame, base: LegDesign =
         check_name(label)
     except DesignError as e:
         raise IdentificationError(str(e)) from None
-    free = [p for p in PARAMETERS if p not in fix]
+    free = [p for p in IDENTIFIED if p not in fix]
     rows = np.repeat(lg.use[:, None], 2, axis=1) & (np.abs(lg.qd) >= deadband)
     _excitation(lg, rows, free, deadband)
 
     leg = load_model(base)
     A_all = regressor(leg, base, lg.q, lg.qd, lg.qdd)  # (n, 2, 8)
-    theta_fixed = np.array([fix.get(p, 0.0) for p in PARAMETERS])
+    theta_fixed = np.array([fix.get(p, 0.0) for p in IDENTIFIED])
     y_all = lg.tau - A_all @ theta_fixed
-    fi = [PARAMETERS.index(p) for p in free]
+    fi = [IDENTIFIED.index(p) for p in free]
     blocks_A, blocks_y, joint_of = [], [], []
     for j in range(2):
         r = rows[:, j]
@@ -525,14 +528,14 @@ def identify(log: Log | str | os.PathLike[str] | pd.DataFrame, base: LegDesign =
     sigma2 = float(np.sum((r * w) ** 2) / dof)
     cov_s = sigma2 * np.linalg.inv(Aw.T @ Aw)
     cov_free = cov_s / np.outer(norms, norms)
-    cov = np.zeros((len(PARAMETERS), len(PARAMETERS)))
+    cov = np.zeros((len(IDENTIFIED), len(IDENTIFIED)))
     cov[np.ix_(fi, fi)] = cov_free
     est = theta_fixed.copy()
     est[fi] = theta
     se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     at_bound = tuple(free[k] for k in range(p) if theta[k] <= 0.0)
     resid = np.array([math.sqrt(np.mean(r[jo == j] ** 2)) if np.any(jo == j) else 0.0 for j in range(2)])
-    estimates = dict(zip(PARAMETERS, (float(x) for x in est)))
+    estimates = dict(zip(IDENTIFIED, (float(x) for x in est)))
     for mass in ("m1", "m2"):
         if estimates[mass] <= 0:
             raise IdentificationError(
@@ -540,7 +543,7 @@ def identify(log: Log | str | os.PathLike[str] | pd.DataFrame, base: LegDesign =
                 f"(noisy angles with computed accelerations bias the fit: try --derivative spline; else "
                 f"check the lengths and the torque sign convention, or fix it with --fix {mass}=VALUE)")
     design = identified_design(base, estimates, name=label)
-    return Identification(estimates, dict(zip(PARAMETERS, (float(x) for x in se))), cov, fix, at_bound,
+    return Identification(estimates, dict(zip(IDENTIFIED, (float(x) for x in se))), cov, fix, at_bound,
                           resid, tau_scale, int(rows.sum()), lg.n_segments, design, lg)
 
 
@@ -609,5 +612,5 @@ def synthetic_log(design: LegDesign = EXOROBOWALKER, omegas: Sequence[float] = (
 
 
 def true_parameters(design: LegDesign) -> dict[str, float]:
-    """The :data:`PARAMETERS` of a design (what :func:`identify` should recover)."""
-    return dict(zip(PARAMETERS, (design.m1, design.m2, *design.je, *design.coulomb, *design.viscous)))
+    """The :data:`IDENTIFIED` of a design (what :func:`identify` should recover)."""
+    return dict(zip(IDENTIFIED, (design.m1, design.m2, *design.je, *design.coulomb, *design.viscous)))

@@ -43,7 +43,7 @@ import pandas as pd
 
 from exopin.actuators.catalog import Catalog, Combination, load_catalog
 from exopin.leg.design import EXOROBOWALKER, NAME_PATTERN, LegDesign
-from exopin.exceptions import DesignError, TrajectoryError
+from exopin.exceptions import DesignError, ParameterError, TrajectoryError
 from exopin.io import atomic_write, check_output_path, write_table
 from exopin.analysis.metrics import METRICS
 from exopin.leg.model import JOINT_ROLES
@@ -140,21 +140,21 @@ def parse_band(text: str | tuple[float, float] | list[float]) -> tuple[float, fl
     if isinstance(text, str):
         parts = text.split(":")
         if len(parts) != 2:
-            raise TrajectoryError(f"band: must be LO:HI in rad/s (e.g. 2:5), got {text!r}")
+            raise ParameterError(f"band: must be LO:HI in rad/s (e.g. 2:5), got {text!r}")
         vals = []
         for p in parts:
             try:
                 vals.append(float(p.strip().removesuffix("rad/s")))
             except ValueError:
-                raise TrajectoryError(f"band: must be LO:HI in rad/s (e.g. 2:5), got {text!r}") from None
+                raise ParameterError(f"band: must be LO:HI in rad/s (e.g. 2:5), got {text!r}") from None
     else:
         vals = [float(v) for v in text]
         if len(vals) != 2:
-            raise TrajectoryError(f"band: must be two frequencies (lo, hi), got {text!r}")
+            raise ParameterError(f"band: must be two frequencies (lo, hi), got {text!r}")
     lo = check_omega(vals[0], param="band")
     hi = check_omega(vals[1], param="band")
     if hi <= lo:
-        raise TrajectoryError(f"band: the upper frequency must exceed the lower, got {lo:g}:{hi:g}")
+        raise ParameterError(f"band: the upper frequency must exceed the lower, got {lo:g}:{hi:g}")
     return lo, hi
 
 

@@ -5,7 +5,7 @@ r"""Design maps: a metric over a grid of two design parameters and the frequency
 ``param_x x param_y`` (parameters named as in :data:`exopin.leg.variants.PARAMETERS`,
 applied to a base design by :func:`exopin.leg.variants.apply_params`) at every
 frequency, and marks, per frequency and joint, the design where the metric is
-smallest (the optimum). The result is a tidy table; :func:`plot_design_map`
+smallest (the optimum). The result is a tidy table; :func:`exopin.plots.designmap.plot_design_map`
 draws it as heat maps with the optimum marked.
 
 Speed: designs that share their kinematics (equal link lengths and gravity,
@@ -13,13 +13,12 @@ e.g. a map of gear ratios x mass scales) share one regressor basis of
 :mod:`exopin.dynamics.regressor`, and all of them, at every frequency, cost one tensor
 product evaluated in cache-sized blocks (:func:`exopin.analysis.sweep.evaluate`). Only
 the requested metric is kept, (designs x frequencies x joints) numbers, so
-memory stays bounded by :data:`MAX_CELLS`.
+memory stays bounded by :data:`MAX_CELLS`. The figures are in :mod:`exopin.plots.designmap`.
 """
 
 from __future__ import annotations
 
 import contextlib
-import io
 import itertools
 import warnings
 from collections.abc import Mapping
@@ -29,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign
-from exopin.exceptions import DesignError, ExopinWarning, OutputError, TrajectoryError
+from exopin.exceptions import DesignError, ExopinWarning, ParameterError, TrajectoryError
 from exopin.analysis.metrics import METRICS
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES
 from exopin.leg.variants import PARAMETERS, apply_params
@@ -43,21 +42,6 @@ MAX_CELLS = 2_000_000
 DESIGN_BLOCK = 4096
 """Designs evaluated per call of :func:`exopin.analysis.sweep.evaluate` (bounds the other metrics' memory)."""
 BEST = ("min", "max")
-PLOT_FORMATS = ("png", "svg")
-LABELS = {
-    "magnitude_db": "magnitude torque [dB]",
-    "torque_rms": "joint torque, RMS [N m]",
-    "torque_peak": "joint torque, peak |tau| [N m]",
-    "torque_p2p": "joint torque, peak-to-peak [N m]",
-    "power_rms": "mechanical power, RMS [W]",
-    "power_peak": "mechanical power, peak |P| [W]",
-    "power_mean_abs": "mechanical power, mean |P| [W]",
-    "power_mean": "mechanical power, mean P [W]",
-}
-SAVE_METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
-"""Fixed metadata: the same map gives the same bytes."""
-
-
 def check_axis(param: str, values, *, label: str = "x") -> tuple[str, np.ndarray]:
     """Validate one axis: a known numeric parameter and 1 ... :data:`MAX_AXIS_VALUES` finite numbers.
 
@@ -84,7 +68,7 @@ def check_axis(param: str, values, *, label: str = "x") -> tuple[str, np.ndarray
 
 def _check_metric(metric: str) -> str:
     if metric not in METRICS:
-        raise TrajectoryError(f"metric: must be one of {', '.join(METRICS)}, got {metric!r}")
+        raise ParameterError(f"metric: must be one of {', '.join(METRICS)}, got {metric!r}")
     return metric
 
 
@@ -170,7 +154,7 @@ def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metr
         raise DesignError(f"y: must differ from the x parameter ({param_x})")
     metric = _check_metric(metric)
     if best not in BEST:
-        raise TrajectoryError(f"best: must be one of {', '.join(BEST)}, got {best!r}")
+        raise ParameterError(f"best: must be one of {', '.join(BEST)}, got {best!r}")
     if not isinstance(base, LegDesign):
         raise DesignError(f"base: must be a LegDesign, got {type(base).__name__}")
     if omegas is None:
@@ -226,7 +210,13 @@ def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metr
     return df
 
 
-def _meta(df: pd.DataFrame, x: str | None, y: str | None, metric: str | None) -> tuple[str, str, str]:
+def map_columns(df: pd.DataFrame, x: str | None = None, y: str | None = None,
+                metric: str | None = None) -> tuple[str, str, str]:
+    """The x, y and metric columns of a map (given, from its attributes, or from a table read back).
+
+    Raises:
+        DesignError: if they cannot be told or are missing.
+    """
     a = df.attrs
     x, y, metric = x or a.get("x"), y or a.get("y"), metric or a.get("metric")
     if not (x and y and metric):  # a table read back from CSV: the columns are x, y, omega, joint, metric, optimum
@@ -243,7 +233,7 @@ def _meta(df: pd.DataFrame, x: str | None, y: str | None, metric: str | None) ->
 def optimum_table(df: pd.DataFrame, *, x: str | None = None, y: str | None = None,
                   metric: str | None = None) -> pd.DataFrame:
     """The optimum per frequency and joint: columns ``omega, joint, <x>, <y>, <metric>``."""
-    x, y, metric = _meta(df, x, y, metric)
+    x, y, metric = map_columns(df, x, y, metric)
     if "optimum" in df.columns:
         opt = df[df["optimum"].astype(bool)]
     else:
@@ -254,142 +244,25 @@ def optimum_table(df: pd.DataFrame, *, x: str | None = None, y: str | None = Non
     return out.reset_index(drop=True)
 
 
-def _pick_omegas(w: np.ndarray, show) -> np.ndarray:
-    if show is None:
-        k = min(4, len(w))
-        return w[np.unique(np.round(np.linspace(0, len(w) - 1, k)).astype(int))]
-    req = np.atleast_1d(np.asarray(show, dtype=float))
-    if req.size == 0 or req.size > 12 or not np.all(np.isfinite(req)):
-        raise TrajectoryError("plot omegas: give 1 to 12 finite frequencies")
-    return w[np.unique([int(np.argmin(np.abs(w - r))) for r in req])]  # nearest grid frequencies
-
-
-def _edges(v: np.ndarray, log: bool) -> np.ndarray:
-    if len(v) == 1:
-        return np.array([v[0] * 0.9, v[0] * 1.1]) if log else np.array([v[0] - 0.5, v[0] + 0.5])
-    u = np.log(v) if log else v
-    mid = 0.5 * (u[1:] + u[:-1])
-    e = np.concatenate([[u[0] - (mid[0] - u[0])], mid, [u[-1] + (u[-1] - mid[-1])]])
-    return np.exp(e) if log else e
-
-
-def _is_log(v: np.ndarray) -> bool:
-    """Geometric spacing (and positive): plot on a log axis."""
-    if len(v) < 3 or np.any(v <= 0):
-        return False
-    r = v[1:] / v[:-1]
-    d = np.diff(v)
-    return bool(np.allclose(r, r[0], rtol=1e-6) and not np.allclose(d, d[0], rtol=1e-6))
-
-
-def draw_design_map(df: pd.DataFrame, *, omegas=None, x: str | None = None, y: str | None = None,
-                    metric: str | None = None, title: str | None = None):
-    """A matplotlib figure: per joint (rows), heat maps of the metric over ``x, y`` at a few
-    frequencies (default: up to 4 spread over the grid; ``omegas`` picks the nearest grid
-    frequencies) with the optimum marked, and a last panel with the optimum at *every*
-    frequency (points coloured by omega)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    x, y, metric = _meta(df, x, y, metric)
-    xv, yv, wv_all = (df[c].to_numpy(float) for c in (x, y, "omega"))
-    jv = df["joint"].astype(str).to_numpy()
-    xs, ix = np.unique(xv, return_inverse=True)
-    ys, iy = np.unique(yv, return_inverse=True)
-    w_all, iw = np.unique(wv_all, return_inverse=True)
-    ij, uniq_joints = pd.factorize(jv)  # codes in order of appearance
-    joints = [str(j) for j in uniq_joints]
-    cube = np.full((len(joints), len(w_all), len(ys), len(xs)), np.nan)  # the table as an array
-    cube[ij, iw, iy, ix] = df[metric].to_numpy(float)
-    show = _pick_omegas(w_all, omegas)
-    opt = optimum_table(df, x=x, y=y, metric=metric)
-    opt_joint = opt["joint"].astype(str).to_numpy()
-    lx, ly = _is_log(xs), _is_log(ys)
-    ex, ey = _edges(xs, lx), _edges(ys, ly)
-    label = LABELS.get(metric, metric)
-    ncol = len(show) + 1
-    style = {"svg.hashsalt": "exopin", "figure.dpi": 100, "font.size": 8, "svg.fonttype": "none"}
-    with plt.rc_context(style):
-        fig, axes = plt.subplots(len(joints), ncol, figsize=(3.3 * ncol, 2.9 * len(joints) + 0.5),
-                                 squeeze=False)
-        for r, joint in enumerate(joints):
-            for c, wv in enumerate(show):
-                ax = axes[r, c]
-                Z = cube[r, int(np.searchsorted(w_all, wv))]
-                mesh = ax.pcolormesh(ex, ey, np.ma.masked_invalid(Z), cmap="viridis", shading="flat",
-                                     rasterized=True)
-                cb = fig.colorbar(mesh, ax=ax, pad=0.02)
-                cb.ax.tick_params(labelsize=7)
-                o = opt[(opt_joint == joint) & (opt["omega"].to_numpy(float) == wv)]
-                if len(o):
-                    ax.plot(o[x].to_numpy(float), o[y].to_numpy(float), marker="*", ms=13, color="white",
-                            mec="black", mew=0.8, ls="none", clip_on=False, label="optimum")
-                    ax.set_title(f"{joint}, $\\omega$ = {wv:.3g} rad/s\noptimum {metric} = "
-                                 f"{float(o[metric].iloc[0]):.4g}", fontsize=8)
-                ax.set_xscale("log" if lx else "linear")
-                ax.set_yscale("log" if ly else "linear")
-                ax.set_xlabel(x)
-                ax.set_ylabel(y)
-            ax = axes[r, -1]
-            o = opt[opt_joint == joint]
-            ox, oy, ow = (o[c].to_numpy(float) for c in (x, y, "omega"))
-            ax.plot(ox, oy, color="0.6", lw=0.7, zorder=1)
-            sc = ax.scatter(ox, oy, c=ow, cmap="plasma", s=14, zorder=2, clip_on=False)
-            cb = fig.colorbar(sc, ax=ax, pad=0.02)
-            cb.set_label(r"$\omega$ [rad/s]", fontsize=7)
-            cb.ax.tick_params(labelsize=7)
-            ax.set_xlim(ex[0], ex[-1])
-            ax.set_ylim(ey[0], ey[-1])
-            ax.set_xscale("log" if lx else "linear")
-            ax.set_yscale("log" if ly else "linear")
-            ax.set_xlabel(x)
-            ax.set_ylabel(y)
-            ax.set_title(f"{joint}: optimum at every $\\omega$", fontsize=8)
-        best = df.attrs.get("best", "min")
-        fig.suptitle(title or f"{label} over {x} x {y} ({'lowest' if best == 'min' else 'highest'} "
-                              f"marked with a star)", fontsize=10)
-        fig.tight_layout()
-    return fig
-
-
-def plot_design_map(df: pd.DataFrame, path, *, omegas=None, x: str | None = None, y: str | None = None,
-                    metric: str | None = None, title: str | None = None):
-    """Write :func:`draw_design_map` as PNG or SVG (by the suffix of ``path``), atomically.
-
-    Returns:
-        The path written.
-
-    Raises:
-        OutputError: for another suffix or an unwritable path.
-    """
-    from pathlib import Path
-
-    import matplotlib.pyplot as plt
-
-    from exopin.io import atomic_write, check_output_path
-
-    p = check_output_path(path, param="plot")
-    fmt = p.suffix.lower().lstrip(".")
-    if fmt not in PLOT_FORMATS:
-        raise OutputError(f"plot: must end in .png or .svg, got {str(path)!r}")
-    fig = draw_design_map(df, omegas=omegas, x=x, y=y, metric=metric, title=title)
-    try:
-        buf = io.BytesIO()
-        with plt.rc_context({"svg.hashsalt": "exopin", "svg.fonttype": "none"}):
-            fig.savefig(buf, format=fmt, metadata=SAVE_METADATA[fmt], dpi=110)
-    finally:
-        plt.close(fig)
-    return Path(atomic_write(p, buf.getvalue()))
-
-
 def design_map_frame_summary(df: pd.DataFrame) -> str:
     """One line: what the map holds."""
-    x, y, metric = _meta(df, None, None, None)
+    x, y, metric = map_columns(df, None, None, None)
     return (f"{df[x].nunique()} {x} x {df[y].nunique()} {y} x {df['omega'].nunique()} omega "
             f"({len(df)} rows, metric {metric})")
 
 
-__all__ = ["AXIS_PARAMETERS", "MAX_CELLS", "build_designs", "check_axis", "design_map", "draw_design_map",
-           "optimum_table", "plot_design_map"]
+_MOVED = {name: "exopin.plots.designmap" for name in ("draw_design_map", "plot_design_map", "LABELS",
+                                                      "SAVE_METADATA", "PLOT_FORMATS")}
+
+
+def __getattr__(name: str):
+    """The map's figures moved to :mod:`exopin.plots.designmap`; the old names still load."""
+    if name in _MOVED:
+        import importlib
+
+        return getattr(importlib.import_module(_MOVED[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = ["AXIS_PARAMETERS", "MAX_CELLS", "build_designs", "check_axis", "design_map", "map_columns",
+           "optimum_table"]

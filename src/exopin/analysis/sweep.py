@@ -20,7 +20,7 @@ from tqdm.auto import tqdm
 from exopin.leg.design import LegDesign
 from exopin.dynamics.inverse import inverse_dynamics
 from exopin.dynamics.regressor import IDEAL_P2P, Basis, MetricCurve, Params, design_params, kinematics_key, model_params
-from exopin.exceptions import DesignError, TrajectoryError
+from exopin.exceptions import DesignError, ParameterError, TrajectoryError
 from exopin.analysis.metrics import METRICS, period_metrics, refine_minimum
 from exopin.leg.model import JOINT_ROLES, LegModel, as_leg
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES, PaperSwing, check_omega, check_samples
@@ -45,12 +45,12 @@ def omega_grid(omega_min: float = 0.1, omega_max: float = 10.0, n: int = 200, *,
         return np.linspace(lo, hi, int(n))
     if spacing == "log":
         return np.geomspace(lo, hi, int(n))
-    raise TrajectoryError(f"spacing: must be linear or log, got {spacing!r}")
+    raise ParameterError(f"spacing: must be linear or log, got {spacing!r}")
 
 
 def _check_engine(engine: str) -> str:
     if engine not in ENGINES:
-        raise TrajectoryError(f"engine: must be one of {', '.join(ENGINES)}, got {engine!r}")
+        raise ParameterError(f"engine: must be one of {', '.join(ENGINES)}, got {engine!r}")
     return engine
 
 

@@ -70,7 +70,13 @@ class Parser(argparse.ArgumentParser):
 
 
 class Common:
-    """Options and helpers shared by the commands."""
+    """Options and helpers shared by the commands.
+
+    A class used as a namespace on purpose: it is the one object handed to every
+    command's ``add_parser(sub, common)``, so a command's module needs no import of
+    this package (no import cycle, and each command's options are built only when it is
+    the one named). Every member is a static or class method; nothing is instantiated.
+    """
 
     number = staticmethod(number)
 

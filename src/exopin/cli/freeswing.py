@@ -34,55 +34,6 @@ def add_parser(sub, common):
     return p
 
 
-def _summary(sw, lin, meas) -> str:
-    import math
-
-    import numpy as np
-
-    lines = []
-    q0 = np.degrees(np.asarray(sw.settings["q0"]))
-    s = sw.settings
-    fric = [n for n, on in (("Coulomb", s["coulomb"]), ("viscous", s["viscous"])) if on]
-    lines.append(f"free swing of {sw.name}: release {', '.join(f'{n} {v:.3g} deg' for n, v in zip(sw.joint_names, q0))}; "
-                 f"friction {' + '.join(fric) or 'off'}; {s['method']} rtol {s['rtol']:g} atol {s['atol']:g}, "
-                 f"output every {s['dt']:g} s for {s['duration']:g} s")
-    for i in range(len(lin.omega_n)):
-        m = meas[i]
-        lin_txt = (f"omega_d {lin.omega_d[i]:.4f} rad/s, zeta {lin.zeta[i]:.3f}, decrement "
-                   f"{lin.decrement[i]:.4f}" if lin.oscillatory[i] else f"overdamped (zeta {lin.zeta[i]:.3f})")
-        sim_txt = (f"omega_d {m.omega_d:.4f} rad/s, decrement {m.decrement:.4f} ({m.extrema} extrema)"
-                   if math.isfinite(m.omega_d) else f"no oscillation measured ({m.extrema} extrema)")
-        if math.isfinite(m.omega_d) and not m.regular:
-            sim_txt += (f" [irregular extrema, spread {100 * m.spacing_spread:.0f}%: measure this mode "
-                        f"with --release mode{i + 1} at a small --release-deg]")
-        lines.append(f"  mode {i + 1}: linearised omega_n {lin.omega_n[i]:.4f} rad/s, {lin_txt}; "
-                     f"simulated {sim_txt}")
-    if not sw.moved:
-        lines.append("  the leg does not move: static Coulomb friction holds it against gravity at "
-                     "the release angle")
-    if sw.events:
-        kinds = {}
-        for e in sw.events:
-            kinds[e.kind] = kinds.get(e.kind, 0) + 1
-        lines.append("  stick/slip events: " + ", ".join(f"{k} {v}" for k, v in kinds.items())
-                     + (f"; at rest from t = {sw.rest_time:.4g} s" if sw.rest_time is not None else ""))
-    elif sw.rest_time is not None:
-        lines.append(f"  at rest from t = {sw.rest_time:.4g} s")
-    lines.append(f"  energy balance |E + W - E0| / (E0 - V_rest): {sw.energy_drift():.2e}")
-    return "\n".join(lines) + "\n"
-
-
-def _png_bytes(fig) -> bytes:
-    import io
-
-    import matplotlib.pyplot as plt
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
-    plt.close(fig)
-    return buf.getvalue()
-
-
 def run(args) -> int:
     import sys
     from pathlib import Path
@@ -91,6 +42,7 @@ def run(args) -> int:
     from exopin.dynamics.linear import linear_modes
     from exopin.analysis.modes import measure_modes, transparency_map
     from exopin.plots.freeswing import plot_swing, plot_transparency_map
+    from exopin.plots.style import png_bytes
     from exopin.io import atomic_write, check_output_path, table_bytes, write_table
     from exopin.cli import Common
 
@@ -111,20 +63,20 @@ def run(args) -> int:
     df = sw.frame()
     if args.output is None:
         sys.stdout.write(table_bytes(df).decode())
-        sys.stderr.write(_summary(sw, lin, meas))
+        sys.stderr.write(sw.summary(lin, meas))
     else:
         write_table(df, args.output)
-        sys.stdout.write(_summary(sw, lin, meas))
+        sys.stdout.write(sw.summary(lin, meas))
     if args.html is not None:
         from exopin.dynamics.forward import animation_frames
-        from exopin.viewer.scene import LegSwing, write_swing_html
+        from exopin.viewer import LegSwing, write_swing_html
 
         t, q = animation_frames(sw)
         write_swing_html(args.html, LegSwing(leg, t, q, label=f"{leg.name}: free swing"))
     if png is not None:
-        atomic_write(png, _png_bytes(plot_swing(sw, lin)))
+        atomic_write(png, png_bytes(plot_swing(sw, lin)))
     if args.map is not None:
         table = transparency_map(leg, release_deg=args.release_deg)
-        atomic_write(args.map, _png_bytes(plot_transparency_map(table, design=leg.design)))
+        atomic_write(args.map, png_bytes(plot_transparency_map(table, design=leg.design)))
         write_table(table, str(Path(args.map).with_suffix(".csv")))
     return 0

@@ -6,12 +6,12 @@ import argparse
 
 
 def _fix(text: str) -> tuple[str, float]:
-    from exopin.actuators.identify import PARAMETERS
+    from exopin.actuators.identify import IDENTIFIED
 
     name, sep, value = text.partition("=")
     name = name.strip()
-    if not sep or name not in PARAMETERS:
-        raise argparse.ArgumentTypeError(f"must be NAME=VALUE with NAME one of {', '.join(PARAMETERS)}, "
+    if not sep or name not in IDENTIFIED:
+        raise argparse.ArgumentTypeError(f"must be NAME=VALUE with NAME one of {', '.join(IDENTIFIED)}, "
                                          f"got {text!r}")
     try:
         return name, float(value)

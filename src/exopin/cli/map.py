@@ -25,7 +25,7 @@ def parse_axis(text: str, *, label: str = "x"):
 
     from exopin.analysis.designmap import AXIS_PARAMETERS, MAX_AXIS_VALUES, check_axis
     from exopin.exceptions import DesignError
-    from exopin.leg.variants import PARAMETERS
+    from exopin.leg.variants import PARAMETERS, parse_grid
     from exopin.cli import number
 
     m = _AXIS_SPEC.match(text or "")
@@ -64,12 +64,14 @@ def parse_axis(text: str, *, label: str = "x"):
             raise DesignError(f"{name}: START and STOP must differ when NUM > 1, got {spec!r}")
         if log and (a <= 0 or b <= 0):
             raise DesignError(f"{name}: a log range needs START > 0 and STOP > 0, got {spec!r}")
-        vals = np.geomspace(a, b, int(k)) if log else np.linspace(a, b, int(k))
+        raw = {"start": a, "stop": b, "num": int(k), "log": log}
     else:
         items = spec.split(",")
         if any(not s.strip() for s in items):
             raise DesignError(f"{name}: a list is A,B,C (numbers), got {spec!r}")
-        vals = np.array([value(s) for s in items])
+        raw = [value(s) for s in items]
+    # the values of a range (or list) are the variants grid's (leg.variants.parse_grid)
+    vals = np.asarray(parse_grid({name: raw})[name], dtype=float)
     return check_axis(name, vals, label=f"--{label}")
 
 
@@ -122,7 +124,8 @@ def run(args) -> int:
     import sys
 
     from exopin.leg.design import EXOROBOWALKER
-    from exopin.analysis.designmap import design_map, optimum_table, plot_design_map
+    from exopin.analysis.designmap import design_map, optimum_table
+    from exopin.plots.designmap import plot_design_map
     from exopin.exceptions import OutputError
     from exopin.io import check_output_path, table_bytes, write_table
     from exopin.analysis.sweep import omega_grid

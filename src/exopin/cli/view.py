@@ -72,31 +72,21 @@ def _samples(args):
 
 def swings_from_args(args):
     """The :class:`~exopin.viewer.scene.LegSwing` of each design the options name."""
-    from exopin.dynamics.inverse import inverse_dynamics
-    from exopin.leg.model import load_model
-    from exopin.viewer.scene import LegSwing
+    from exopin.leg.model import as_leg
+    from exopin.viewer import LegSwing
 
     from exopin.cli import Common
 
-    legs = [Common.leg_from_args(args)] + [load_model(path) for path in args.compare]
+    legs = [Common.leg_from_args(args)] + [as_leg(path) for path in args.compare]
     samples = _samples(args)
-    out = []
-    for i, leg in enumerate(legs):
-        if samples.q.shape[1] == 2:
-            leg.require_leg()
-        torques = inverse_dynamics(leg, samples)
-        tau = torques.total if args.torque == "total" else torques.ideal
-        label = args.label[i] if i < len(args.label) else None
-        out.append(LegSwing.from_samples(leg, samples, tau, label=label))
-    return out
+    return [LegSwing.compute(leg, samples, torque=args.torque, label=args.label[i] if i < len(args.label) else None)
+            for i, leg in enumerate(legs)]
 
 
 def run(args) -> int:
-    import signal
     import sys
-    import threading
 
-    from exopin.viewer import scene as viz
+    from exopin import viewer as viz
 
     _check_options(args)
     swings = swings_from_args(args)
@@ -105,26 +95,18 @@ def run(args) -> int:
     if not args.serve:
         viz.write_swing_html(args.output, swings, **options)
         return 0
-
-    def _terminate(signum, frame):  # SIGTERM: leave through the same cleanup as Ctrl-C
-        raise KeyboardInterrupt
-
-    main_thread = threading.current_thread() is threading.main_thread()
-    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
-    try:
-        with viz.MeshcatServer(start_timeout=args.start_timeout) as server:
-            vis = server.visualizer()
-            viz.add_swing(vis, swings, **options)
-            print(server.web_url, flush=True)
-            print(f"exopin view: live viewer at {server.web_url} (Ctrl-C to stop)", file=sys.stderr,
-                  flush=True)
-            if args.open:
-                vis.open()
-            try:
-                server.serve(args.duration)
-            except KeyboardInterrupt:
-                print("exopin view: stopped", file=sys.stderr, flush=True)
-    finally:
-        if main_thread:
-            signal.signal(signal.SIGTERM, previous)
+    # SIGTERM arrives as exopin.cli.Terminated (a KeyboardInterrupt, the handler of
+    # exopin.cli.main): it leaves through the same cleanup as Ctrl-C
+    with viz.MeshcatServer(start_timeout=args.start_timeout) as server:
+        vis = server.visualizer()
+        viz.add_swing(vis, swings, **options)
+        print(server.web_url, flush=True)
+        print(f"exopin view: live viewer at {server.web_url} (Ctrl-C to stop)", file=sys.stderr,
+              flush=True)
+        if args.open:
+            vis.open()
+        try:
+            server.serve(args.duration)
+        except KeyboardInterrupt:
+            print("exopin view: stopped", file=sys.stderr, flush=True)
     return 0

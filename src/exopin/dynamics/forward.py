@@ -187,6 +187,51 @@ class FreeSwing:
         """Whether the leg left its release position at all."""
         return bool(np.any(np.abs(self.q - self.q[0]) > 1e-12))
 
+    def summary(self, modes=None, measured=None) -> str:
+        """What ``exopin freeswing`` prints: the release, each mode linearised and as simulated,
+        the stick/slip events and the energy balance.
+
+        Args:
+            modes: the linearised modes (:class:`exopin.dynamics.linear.LinearModes`); None leaves
+                the per-mode lines out.
+            measured: what the swing shows of each mode
+                (:func:`exopin.analysis.modes.measure_modes`), one per mode of ``modes``.
+        """
+        import math
+
+        sw, lin, meas = self, modes, measured
+        lines = []
+        q0 = np.degrees(np.asarray(sw.settings["q0"]))
+        s = sw.settings
+        fric = [n for n, on in (("Coulomb", s["coulomb"]), ("viscous", s["viscous"])) if on]
+        lines.append(f"free swing of {sw.name}: release {', '.join(f'{n} {v:.3g} deg' for n, v in zip(sw.joint_names, q0))}; "
+                     f"friction {' + '.join(fric) or 'off'}; {s['method']} rtol {s['rtol']:g} atol {s['atol']:g}, "
+                     f"output every {s['dt']:g} s for {s['duration']:g} s")
+        for i in range(len(lin.omega_n) if lin is not None else 0):
+            m = meas[i]
+            lin_txt = (f"omega_d {lin.omega_d[i]:.4f} rad/s, zeta {lin.zeta[i]:.3f}, decrement "
+                       f"{lin.decrement[i]:.4f}" if lin.oscillatory[i] else f"overdamped (zeta {lin.zeta[i]:.3f})")
+            sim_txt = (f"omega_d {m.omega_d:.4f} rad/s, decrement {m.decrement:.4f} ({m.extrema} extrema)"
+                       if math.isfinite(m.omega_d) else f"no oscillation measured ({m.extrema} extrema)")
+            if math.isfinite(m.omega_d) and not m.regular:
+                sim_txt += (f" [irregular extrema, spread {100 * m.spacing_spread:.0f}%: measure this mode "
+                            f"with --release mode{i + 1} at a small --release-deg]")
+            lines.append(f"  mode {i + 1}: linearised omega_n {lin.omega_n[i]:.4f} rad/s, {lin_txt}; "
+                         f"simulated {sim_txt}")
+        if not sw.moved:
+            lines.append("  the leg does not move: static Coulomb friction holds it against gravity at "
+                         "the release angle")
+        if sw.events:
+            kinds = {}
+            for e in sw.events:
+                kinds[e.kind] = kinds.get(e.kind, 0) + 1
+            lines.append("  stick/slip events: " + ", ".join(f"{k} {v}" for k, v in kinds.items())
+                         + (f"; at rest from t = {sw.rest_time:.4g} s" if sw.rest_time is not None else ""))
+        elif sw.rest_time is not None:
+            lines.append(f"  at rest from t = {sw.rest_time:.4g} s")
+        lines.append(f"  energy balance |E + W - E0| / (E0 - V_rest): {sw.energy_drift():.2e}")
+        return "\n".join(lines) + "\n"
+
     def frame(self) -> pd.DataFrame:
         """``t, q_<joint>..., qd_<joint>...`` [s, rad, rad/s] (``exopin freeswing`` CSV)."""
         import pandas as pd

@@ -390,13 +390,13 @@ class MetricCurve:
     """
 
     def __init__(self, basis: Basis, params: Params, metric: str, reference: tuple[Basis, Params] | None = None):
-        from exopin.exceptions import TrajectoryError
+        from exopin.exceptions import ParameterError
         from exopin.analysis.metrics import METRICS
 
         if params.count != 1:
             raise ValueError("MetricCurve: params must hold one variant")
         if metric not in METRICS and metric != IDEAL_P2P:
-            raise TrajectoryError(f"metric: must be one of {', '.join(METRICS + (IDEAL_P2P,))}, got {metric!r}")
+            raise ParameterError(f"metric: must be one of {', '.join(METRICS + (IDEAL_P2P,))}, got {metric!r}")
         self.metric = metric
         self.n, self.nv = basis.phase.q.shape
         total, ideal = self._terms(basis, params)

@@ -209,6 +209,10 @@ def PaperSwing(hip_amplitude_deg: float = 20.0, hip_phase_deg: float = 180.0,
                hip_offset_deg: float = 0.0) -> HarmonicTrajectory:
     r"""The paper's swing (docs/conventions.md), every number a parameter.
 
+    A factory, not a class: it returns a :class:`HarmonicTrajectory` (there is no
+    ``PaperSwing`` type to test with ``isinstance``). Its capitalised name is the one
+    users already call, ``PaperSwing()`` reading as "the paper's swing", so it is kept.
+
     Hip: :math:`\theta_1 = c_1 + A_1 \sin(\omega t + \phi_1)`, default
     :math:`20^\circ\sin(\omega t + 180^\circ)`.
 

@@ -16,7 +16,7 @@ from exopin.checks import check_number
 from exopin.dynamics.forward import free_swing
 from exopin.dynamics.linear import modes_from_matrices, linear_modes, linearise
 from exopin.analysis.modes import breakaway_angle, compare_designs, default_comparison_designs, mode_table, transparency_map
-from exopin.plots.freeswing import plot_swing, plot_transparency_map
+from exopin.plots.freeswing import plot_frequency_trends, plot_swing, plot_transparency_map
 from exopin.leg.model import load_model
 
 _check = partial(check_number, error=SimulationError)
@@ -88,10 +88,6 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
     Returns:
         a :class:`ReportSection`.
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
     import pandas as pd
 
     nf, ideal = base.without_friction(), base.ideal()
@@ -109,19 +105,7 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
                 row.update({"variable": var, "R": float(r)})
                 rows.append(row)
     table = pd.DataFrame(rows)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
-    markers = {"Je": "o", "N = 100R": "d", "l_Thigh": "x", "l_Shank": "*", "l_Thigh and l_Shank": "s"}
-    for i, ax in enumerate(axes):
-        for var, g in table.groupby("variable", sort=False):
-            lin_ = g[f"omega_d{i + 1}_lin"].to_numpy(dtype=float)
-            ax.plot(g["R"], np.where(lin_ > 0, lin_, np.nan), "-", lw=1, color="0.6")
-            ax.plot(g["R"], g[f"omega_d{i + 1}_sim"], markers[var], ls="none", label=var, ms=7)
-        ax.set_xscale("log", base=2)
-        ax.set_xlabel("factor R of the variable")
-        ax.set_ylabel(f"mode {i + 1} damped natural frequency [rad/s]")
-        ax.set_title(f"({'ab'[i]}) free swing, mode {i + 1} (markers: simulated; lines: linearised)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+    fig = plot_frequency_trends(table)
 
     def trend(var, col):
         g = table[table["variable"] == var].sort_values("R")

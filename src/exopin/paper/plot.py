@@ -2,43 +2,31 @@
 
 from __future__ import annotations
 
-import io
-
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
+
+from exopin.plots import style
+from exopin.plots.style import METRIC_LABELS, SAVE_METADATA
+
+__all__ = ["LABELS", "JOINT_TITLES", "SAVE_METADATA", "draw", "figure_bytes"]
 
 from exopin.paper.figures import FigureSpec
 from exopin.paper.study import FigureData, StudyConfig
 
-LABELS = {
-    "magnitude_db": "Magnitude torque [dB]",
-    "torque_rms": "Joint torque, RMS [N m]",
-    "torque_peak": "Joint torque, peak |tau| [N m]",
-    "torque_p2p": "Joint torque, peak-to-peak [N m]",
-    "power_rms": "Mechanical power, RMS [W]",
-    "power_peak": "Mechanical power, peak |P| [W]",
-    "power_mean_abs": "Mechanical power, mean |P| [W]",
-    "power_mean": "Mechanical power, mean P [W]",
-}
+LABELS = METRIC_LABELS
+"""Axis label of each metric (:data:`exopin.plots.style.METRIC_LABELS`)."""
 JOINT_TITLES = {"hip": "hip", "knee": "knee"}
-SAVE_METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
 
 
-def _style() -> dict:
-    return {"svg.hashsalt": "exopin", "figure.dpi": 100, "font.size": 9, "axes.grid": True,
-            "grid.alpha": 0.3, "svg.fonttype": "none"}
-
-
-def draw(data: FigureData, config: StudyConfig) -> plt.Figure:
+def draw(data: FigureData, config: StudyConfig) -> Figure:
     """Draw a figure in the paper's panel layout."""
     spec: FigureSpec = data.spec
-    with plt.rc_context(_style()):
+    with style.context():
         if spec.kind == "minfreq":
             return _draw_minfreq(data)
         rows = len(spec.panels) // 2
         # a Figure outside pyplot: no backend is chosen or switched (a notebook keeps its own)
-        fig = Figure(figsize=(10, 3.3 * rows + 0.6))
+        fig = style.new_figure(figsize=(10, 3.3 * rows + 0.6))
         axes = fig.subplots(rows, 2, squeeze=False)
         w = data.result.omegas
         for ax, panel in zip(axes.flat, spec.panels):
@@ -63,9 +51,9 @@ def draw(data: FigureData, config: StudyConfig) -> plt.Figure:
         return fig
 
 
-def _draw_minfreq(data: FigureData) -> plt.Figure:
+def _draw_minfreq(data: FigureData) -> Figure:
     spec = data.spec
-    fig = Figure(figsize=(10, 4.0))
+    fig = style.new_figure(figsize=(10, 4.0))
     axes = fig.subplots(1, 2)
     r = np.asarray(spec.factors)
     for j, (ax, joint) in enumerate(zip(axes, ("hip", "knee"))):
@@ -85,9 +73,6 @@ def _draw_minfreq(data: FigureData) -> plt.Figure:
     return fig
 
 
-def figure_bytes(fig: plt.Figure, fmt: str) -> bytes:
-    """Render to PNG or SVG bytes with fixed metadata (same data -> same bytes)."""
-    buf = io.BytesIO()
-    with plt.rc_context(_style()):
-        fig.savefig(buf, format=fmt, metadata=SAVE_METADATA[fmt])
-    return buf.getvalue()
+def figure_bytes(fig: Figure, fmt: str) -> bytes:
+    """Render to PNG or SVG bytes with fixed metadata (:func:`exopin.plots.style.figure_bytes`)."""
+    return style.figure_bytes(fig, fmt)

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign
-from exopin.exceptions import TrajectoryError
+from exopin.exceptions import ParameterError
 from exopin.analysis.metrics import METRICS, POWER_STATISTICS, TORQUE_STATISTICS
 from exopin.leg.model import load_model
 from exopin.analysis.metrics import natural_frequencies
@@ -51,10 +51,10 @@ class StudyConfig:
 
     def __post_init__(self) -> None:
         if self.torque_metric not in TORQUE_STATISTICS:
-            raise TrajectoryError(f"torque statistic: must be one of {', '.join(TORQUE_STATISTICS)}, "
+            raise ParameterError(f"torque statistic: must be one of {', '.join(TORQUE_STATISTICS)}, "
                                   f"got {self.torque_metric!r}")
         if self.power_metric not in POWER_STATISTICS:
-            raise TrajectoryError(f"power statistic: must be one of {', '.join(POWER_STATISTICS)}, "
+            raise ParameterError(f"power statistic: must be one of {', '.join(POWER_STATISTICS)}, "
                                   f"got {self.power_metric!r}")
 
     def metric_of(self, quantity: str) -> str:

@@ -12,6 +12,7 @@ from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.checks import check_number
 from exopin.dynamics.forward import FreeSwing
 from exopin.dynamics.linear import LinearModes
+from exopin.plots import style
 
 _check = partial(check_number, error=SimulationError)
 
@@ -19,6 +20,7 @@ if TYPE_CHECKING:
     import matplotlib.figure
     import pandas as pd
 
+@style.styled()
 def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXOROBOWALKER,
                           simulated: pd.DataFrame | None = None) -> matplotlib.figure.Figure:
     """The transparency map: damped natural frequency of each mode over (N, Je).
@@ -33,15 +35,11 @@ def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXO
     Panel (d): the smallest hip release angle that moves the unpowered leg at all
     (static Coulomb friction ``tau_c(N)`` against gravity).
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
     je = np.sort(table["je"].unique())
     nn = np.sort(table["ratio"].unique())
     t = table.set_index(["je", "ratio"]).sort_index()
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5), constrained_layout=True)
+    fig = style.new_figure(figsize=(11, 8.5), constrained_layout=True)
+    axes = fig.subplots(2, 2)
     first_n = t.xs(nn[0], level="ratio")
     for i, axp in enumerate(axes[0]):
         Z = np.array([[t.loc[(j, n), f"omega_d{i + 1}"] for n in nn] for j in je])
@@ -68,17 +66,17 @@ def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXO
         axp.legend(loc="upper left", fontsize=8)
     ax3 = axes[1, 0]
     first = t.xs(nn[0], level="ratio")
-    for i, style in enumerate(("-", "--")):
-        ax3.plot(je, first.loc[je, f"omega_n{i + 1}"], style, color="k", lw=0.8,
+    for i, ls in enumerate(("-", "--")):
+        ax3.plot(je, first.loc[je, f"omega_n{i + 1}"], ls, color="k", lw=0.8,
                  label=f"mode {i + 1} undamped $\\omega_n$")
     show_n = (sorted(simulated["ratio"].unique()) if simulated is not None and "ratio" in simulated
               else [50.0, 100.0, 160.0])
     for c_i, n_show in enumerate(show_n):
         n_near = nn[np.argmin(np.abs(nn - n_show))]
         sub = t.xs(n_near, level="ratio")
-        for i, style in enumerate(("-", "--")):
+        for i, ls in enumerate(("-", "--")):
             wd = sub.loc[je, f"omega_d{i + 1}"].to_numpy()
-            ax3.plot(je, np.where(wd > 0, wd, np.nan), style, color=f"C{c_i}",
+            ax3.plot(je, np.where(wd > 0, wd, np.nan), ls, color=f"C{c_i}",
                      label=f"N = {n_near:g}: $\\omega_d$ linearised" if i == 0 else None)
         if simulated is not None and len(simulated):
             sim = simulated[np.isclose(simulated["ratio"], n_show)]
@@ -101,15 +99,12 @@ def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXO
     return fig
 
 
+@style.styled()
 def plot_swing(swing: FreeSwing, modes: LinearModes | None = None, *, title: str | None = None
                ) -> matplotlib.figure.Figure:
     """Time response of a free swing: angles, velocities, and the energy balance."""
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True, constrained_layout=True)
+    fig = style.new_figure(figsize=(9, 8), constrained_layout=True)
+    axes = fig.subplots(3, 1, sharex=True)
     for i, n in enumerate(swing.joint_names):
         axes[0].plot(swing.t, np.degrees(swing.q[:, i]), label=n)
         axes[1].plot(swing.t, swing.qd[:, i], label=n)
@@ -135,4 +130,26 @@ def plot_swing(swing: FreeSwing, modes: LinearModes | None = None, *, title: str
     if modes is not None:
         sub += "; linearised omega_d = " + ", ".join(f"{w:.3g}" for w in modes.omega_d) + " rad/s"
     fig.suptitle(f"{head}\n{sub}", fontsize=10)
+    return fig
+
+
+@style.styled()
+def plot_frequency_trends(table: pd.DataFrame) -> matplotlib.figure.Figure:
+    """Simulated (markers) against linearised (lines) damped natural frequency of each mode
+    over the factor R of each variable (the report's Figs. 5 and 7 trends; columns
+    ``variable, R, omega_d<i>_lin, omega_d<i>_sim``)."""
+    fig = style.new_figure(figsize=(11, 4.2), constrained_layout=True)
+    axes = fig.subplots(1, 2)
+    markers = {"Je": "o", "N = 100R": "d", "l_Thigh": "x", "l_Shank": "*", "l_Thigh and l_Shank": "s"}
+    for i, ax in enumerate(axes):
+        for var, g in table.groupby("variable", sort=False):
+            lin_ = g[f"omega_d{i + 1}_lin"].to_numpy(dtype=float)
+            ax.plot(g["R"], np.where(lin_ > 0, lin_, np.nan), "-", lw=1, color="0.6")
+            ax.plot(g["R"], g[f"omega_d{i + 1}_sim"], markers[var], ls="none", label=var, ms=7)
+        ax.set_xscale("log", base=2)
+        ax.set_xlabel("factor R of the variable")
+        ax.set_ylabel(f"mode {i + 1} damped natural frequency [rad/s]")
+        ax.set_title(f"({'ab'[i]}) free swing, mode {i + 1} (markers: simulated; lines: linearised)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
     return fig

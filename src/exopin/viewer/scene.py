@@ -11,93 +11,44 @@ shown side by side, each under a label with its name and torque peaks.
 Two ways to show a scene, both through an ordinary ``meshcat.Visualizer``:
 
 * :func:`swing_html` / :func:`write_swing_html`: one self-contained HTML page
-  (meshcat's ``static_html``: the three.js viewer inlined, the scene commands
-  embedded and replayed in order on load). No server and no network are
-  involved; the page opens from a local file.
-* :class:`MeshcatServer`: the live viewer. The ``meshcat-server`` process is
-  started by this module bound to ``127.0.0.1`` (both its ZeroMQ socket and
-  its web server), with a start-up timeout; every request to it has a
-  timeout; it is stopped by :meth:`MeshcatServer.stop` (a context manager
-  and an ``atexit`` hook call it) and it exits by itself when the process
-  that started it goes away. A missing or blocked loopback interface raises
-  :class:`ViewerError` instead of hanging.
+  (:mod:`exopin.viewer.static`). No server and no network are involved.
+* :class:`~exopin.viewer.server.MeshcatServer`: the live viewer
+  (:mod:`exopin.viewer.server`, running :mod:`exopin.viewer._bridge`).
 
 Nothing here computes dynamics: callers pass joint angles and torques (from
-:mod:`exopin.dynamics.trajectory` and :mod:`exopin.dynamics.inverse`).
+:mod:`exopin.dynamics.trajectory` and :mod:`exopin.dynamics.inverse`), or use
+:meth:`LegSwing.compute`, which asks :mod:`exopin.dynamics.inverse` for them.
 """
 
 from __future__ import annotations
 
-import atexit
-import base64
-import contextlib
-import html as _html
 import io as _io
 import math
 import os
-import queue
 import re
-import socket
-import subprocess
-import sys
-import tempfile
-import threading
-import time
-import uuid as _uuid
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from exopin.exceptions import ExopinError, TrajectoryError, ViewerError
+from exopin.exceptions import ParameterError, TrajectoryError
+from exopin.viewer.static import _import_meshcat, static_visualizer
 
 if TYPE_CHECKING:
     import meshcat
 
     from exopin.leg.model import LegModel
 
-DEFAULT_HOST = "127.0.0.1"
-"""The only interface the live viewer binds to."""
-START_TIMEOUT = 20.0
-"""Seconds to wait for the meshcat server to report its URLs."""
-REQUEST_TIMEOUT = 10.0
-"""Seconds to wait for the meshcat server to answer one command."""
 DEFAULT_FPS = 60
 """Frame rate of the animation clips (keys are placed at the sample times)."""
-SERVER_MARKER = "--exopin-meshcat-server"
-"""An argument on the server's command line, to find it among processes."""
-SCENE_SCRIPT_ID = "exopin-scene"
-"""``id`` of the ``<script>`` element holding the scene commands of a page."""
 ROOT = "exopin"
 """Meshcat path (under ``/meshcat``) that holds the designs."""
 
 LOAD_STOPS = ((0.0, (0.20, 0.35, 0.75)), (0.5, (0.96, 0.72, 0.10)), (1.0, (0.85, 0.05, 0.05)))
 """Colour map of the load ``|tau| / peak``: (fraction, RGB) stops, linear between.
 Blue is the URDF's actuator colour (idle), amber half load, red the peak."""
-
-_UUID = re.compile(r"^[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}$")
-
-
-
-def _import_meshcat(with_pinocchio: bool = False):
-    """Import meshcat (and Pinocchio's viewer on it) without pyzmq's deprecation warning.
-
-    meshcat 0.3 imports ``zmq.eventloop.ioloop``, which warns on every pyzmq >= 17.
-    """
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message="zmq.eventloop.ioloop is deprecated",
-                                category=DeprecationWarning)
-        import meshcat
-        import meshcat.animation  # noqa: F401
-        import meshcat.geometry  # noqa: F401
-
-        if with_pinocchio:
-            import pinocchio.visualize.meshcat_visualizer  # noqa: F401
-    return meshcat
 
 
 # -- inputs ------------------------------------------------------------------------
@@ -169,6 +120,27 @@ class LegSwing:
         omega = getattr(samples, "omega", None)
         period = 2.0 * math.pi / float(omega) if omega else None
         return cls(leg, samples.t, samples.q, tau, label, period)
+
+    @classmethod
+    def compute(cls, leg: LegModel, samples: Any, *, torque: str = "total",
+                label: str | None = None) -> LegSwing:
+        """A swing coloured by the torques of :func:`exopin.dynamics.inverse.inverse_dynamics`.
+
+        Args:
+            leg: the leg model (a two-joint trajectory needs an exopin hip-knee leg).
+            samples: one period of joint states (:class:`exopin.dynamics.trajectory.Samples`).
+            torque: ``"total"`` (eq. 3) or ``"ideal"`` (the reference of eq. 14).
+            label: text shown above the leg.
+        """
+        from exopin.dynamics.inverse import inverse_dynamics
+
+        if torque not in ("total", "ideal"):
+            raise ParameterError(f"torque: must be total or ideal, got {torque!r}")
+        if samples.q.shape[1] == 2:
+            leg.require_leg()
+        torques = inverse_dynamics(leg, samples)
+        return cls.from_samples(leg, samples, torques.total if torque == "total" else torques.ideal,
+                                label=label)
 
     @property
     def title(self) -> str:
@@ -277,513 +249,6 @@ def load_color(fraction: np.ndarray | float) -> np.ndarray:
     f = np.clip(np.asarray(fraction, dtype=float), 0.0, 1.0)
     xs = [s[0] for s in LOAD_STOPS]
     return np.stack([np.interp(f, xs, [s[1][c] for s in LOAD_STOPS]) for c in range(3)], axis=-1)
-
-
-# -- recording window and static page --------------------------------------------------
-
-class _Node(dict):
-    """One node of the recorded scene tree (like meshcat's server-side tree)."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.object: bytes | None = None
-        self.properties: list[bytes] = []
-        self.transform: bytes | None = None
-        self.animation: bytes | None = None
-
-    def find(self, path: list[str]) -> _Node:
-        node = self
-        for p in path:
-            node = node.setdefault(p, _Node())
-        return node
-
-    def walk(self) -> Iterator[_Node]:
-        yield self
-        for child in self.values():
-            yield from child.walk()
-
-
-def _viewer_js() -> str:
-    meshcat = _import_meshcat()
-
-    p = Path(meshcat.__file__).resolve().parent / "viewer" / "dist" / "main.min.js"
-    try:
-        js = p.read_text(encoding="utf-8")
-    except OSError as e:
-        raise ViewerError(f"meshcat: cannot read its viewer {str(p)!r}: {e.strerror}") from None
-    return js.replace("</script", "<\\/script")
-
-
-_PAGE = """<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="generator" content="exopin.viewer.scene (meshcat static_html)">
-<title>{title}</title>
-<style>
-body {{ margin: 0; }}
-#meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
-</style>
-</head>
-<body>
-<div id="meshcat-pane"></div>
-<script>
-{viewer_js}
-</script>
-<script id="{scene_id}" type="application/octet-stream">
-{commands}
-</script>
-<script>
-var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
-(function () {{
-  // Replay the recorded scene in order, synchronously: objects, then properties and
-  // transforms, then the animation, so that every animation track finds its target.
-  var lines = document.getElementById("{scene_id}").textContent.split("\\n");
-  for (var i = 0; i < lines.length; i++) {{
-    var line = lines[i].trim();
-    if (line.length === 0) continue;
-    var bin = atob(line);
-    var bytes = new Uint8Array(bin.length);
-    for (var j = 0; j < bin.length; j++) bytes[j] = bin.charCodeAt(j);
-    viewer.handle_command_bytearray(bytes);
-  }}
-}})();
-</script>
-</body>
-</html>
-"""
-
-
-class StaticWindow:
-    """A meshcat window that records the scene instead of sending it to a server.
-
-    Pass it to ``meshcat.Visualizer(window=StaticWindow())`` (see
-    :func:`static_visualizer`); :meth:`get_scene` (what ``Visualizer.static_html()``
-    calls) returns the self-contained page. UUIDs of geometries and materials
-    are renumbered in order of appearance, so the same scene gives the same
-    bytes.
-    """
-
-    zmq_url = None
-    web_url = None
-    server_proc = None
-
-    def __init__(self, title: str = "exopin") -> None:
-        self.title = title
-        self.tree = _Node()
-        self._uuids: dict[str, str] = {}
-
-    def _renumber(self, x: Any) -> Any:
-        if isinstance(x, dict):
-            return {k: self._renumber(v) for k, v in x.items()}
-        if isinstance(x, list):
-            return [self._renumber(v) for v in x]
-        if isinstance(x, str) and _UUID.match(x):
-            if x not in self._uuids:
-                self._uuids[x] = str(_uuid.UUID(int=len(self._uuids) + 1))
-            return self._uuids[x]
-        return x
-
-    def lower(self, command: Any) -> tuple[dict[str, Any], bytes]:
-        """Lower a meshcat command to its message dict and msgpack bytes (UUIDs renumbered)."""
-        import umsgpack
-
-        data = self._renumber(command.lower())
-        return data, umsgpack.packb(data)
-
-    def record(self, data: dict[str, Any], raw: bytes) -> None:
-        """Apply one lowered command to the recorded tree (the server's semantics)."""
-        kind = data["type"]
-        path = [p for p in str(data.get("path", "")).split("/") if p]
-        if kind == "set_object":
-            node = self.tree.find(path)
-            node.object = raw
-            node.properties = []
-        elif kind == "set_transform":
-            self.tree.find(path).transform = raw
-        elif kind == "set_property":
-            self.tree.find(path).properties.append(raw)
-        elif kind == "set_animation":
-            self.tree.find(path).animation = raw
-        elif kind == "delete":
-            if path:
-                parent = self.tree.find(path[:-1])
-                parent.pop(path[-1], None)
-            else:
-                self.tree = _Node()
-
-    def send(self, command: Any) -> None:
-        """Record one meshcat command (``Visualizer.set_object`` etc. call this)."""
-        data, raw = self.lower(command)
-        self.record(data, raw)
-
-    def commands(self) -> list[bytes]:
-        """The scene as msgpack commands in replay order (animations last)."""
-        nodes = list(self.tree.walk())
-        out: list[bytes] = []
-        for node in nodes:
-            if node.object is not None:
-                out.append(node.object)
-            out.extend(node.properties)
-            if node.transform is not None:
-                out.append(node.transform)
-        out.extend(node.animation for node in nodes if node.animation is not None)
-        return out
-
-    def get_scene(self) -> str:
-        """The self-contained HTML page of the recorded scene."""
-        lines = "\n".join(base64.b64encode(c).decode("ascii") for c in self.commands())
-        return _PAGE.format(title=_html.escape(self.title), viewer_js=_viewer_js(),
-                            scene_id=SCENE_SCRIPT_ID, commands=lines)
-
-    def get_image(self):
-        """Not available without a browser."""
-        raise ViewerError("viewer: a static page cannot capture images; open it in a browser")
-
-    def wait(self) -> str:
-        """Nothing to wait for without a server."""
-        return "ok"
-
-    def open(self) -> StaticWindow:
-        """Nothing to open without a server."""
-        return self
-
-    def close(self) -> None:
-        """Nothing to close without a server."""
-
-
-def static_visualizer(title: str = "exopin") -> meshcat.Visualizer:
-    """A ``meshcat.Visualizer`` on a :class:`StaticWindow`: no server, no network."""
-    meshcat = _import_meshcat()
-
-    return meshcat.Visualizer(window=StaticWindow(title))
-
-
-def page_commands(page: str) -> list[dict[str, Any]]:
-    """Decode the scene commands embedded in a page written by :func:`swing_html`.
-
-    Raises:
-        ViewerError: if the page holds no exopin scene.
-    """
-    import umsgpack
-
-    m = re.search(rf'<script id="{SCENE_SCRIPT_ID}"[^>]*>(.*?)</script>', page, re.S)
-    if m is None:
-        raise ViewerError("page: no exopin scene script in it")
-    return [umsgpack.unpackb(base64.b64decode(line)) for line in m.group(1).split() if line]
-
-
-# -- live server -------------------------------------------------------------------------
-
-_SERVER_CODE = r"""
-import os, sys, threading, time
-parent, host, lifetime = int(sys.argv[1]), sys.argv[2], float(sys.argv[3])
-from meshcat.servers.zmqserver import ZMQWebSocketBridge, walk
-
-class Bridge(ZMQWebSocketBridge):
-    # The stock bridge listens on every interface; bind the web server to `host` too.
-    def make_app(self):
-        app = super().make_app()
-        listen = app.listen
-        app.listen = lambda port, **kw: listen(port, address=self.host, **kw)
-        return app
-
-    # The stock replay sends the root's animation before the objects it animates.
-    def send_scene(self, websocket):
-        nodes = list(walk(self.tree))
-        for node in nodes:
-            if node.object is not None:
-                websocket.write_message(node.object, binary=True)
-            for p in node.properties:
-                websocket.write_message(p, binary=True)
-            if node.transform is not None:
-                websocket.write_message(node.transform, binary=True)
-        for node in nodes:
-            if node.animation is not None:
-                websocket.write_message(node.animation, binary=True)
-
-bridge = Bridge(host=host)
-print("zmq_url=" + bridge.zmq_url, flush=True)
-print("web_url=" + bridge.web_url, flush=True)
-
-def watchdog():
-    start = time.monotonic()
-    while True:
-        time.sleep(0.2)
-        if os.getppid() != parent or (lifetime > 0 and time.monotonic() - start > lifetime):
-            os._exit(0)
-
-threading.Thread(target=watchdog, daemon=True).start()
-bridge.run()
-"""
-
-
-def check_loopback(host: str = DEFAULT_HOST, timeout: float = 2.0) -> None:
-    """Check that a TCP server can listen on ``host`` and be reached there.
-
-    Raises:
-        ViewerError: naming the interface, if binding or connecting fails or
-            does not finish within ``timeout`` seconds.
-    """
-    srv = None
-    try:
-        srv = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-        srv.settimeout(timeout)
-        srv.bind((host, 0))
-        srv.listen(1)
-        port = srv.getsockname()[1]
-        with socket.create_connection((host, port), timeout=timeout):
-            pass
-    except (OSError, socket.timeout) as e:
-        why = "timed out" if isinstance(e, socket.timeout) else (e.strerror or str(e))
-        raise ViewerError(f"host: the loopback interface {host} is not usable ({why}); the live meshcat "
-                          "viewer needs it (write a static page with -o instead)") from None
-    finally:
-        if srv is not None:
-            srv.close()
-
-
-class LiveWindow(StaticWindow):
-    """A meshcat window talking to a :class:`MeshcatServer` over ZeroMQ with timeouts.
-
-    It also records the scene, so ``Visualizer.static_html()`` works offline.
-    """
-
-    def __init__(self, zmq_url: str, web_url: str, *, timeout: float = REQUEST_TIMEOUT,
-                 server_proc: subprocess.Popen | None = None, title: str = "exopin") -> None:
-        import zmq
-
-        super().__init__(title)
-        self.zmq_url, self.web_url, self.server_proc = zmq_url, web_url, server_proc
-        self.timeout = float(timeout)
-        self._context = zmq.Context()
-        self.zmq_socket = None
-        self.connect_zmq()
-
-    def connect_zmq(self) -> None:
-        """(Re)connect the request socket with send/receive timeouts and no linger."""
-        import zmq
-
-        if self.zmq_socket is not None:
-            self.zmq_socket.close(0)
-        s = self._context.socket(zmq.REQ)
-        ms = max(1, int(self.timeout * 1000))
-        s.setsockopt(zmq.LINGER, 0)
-        s.setsockopt(zmq.RCVTIMEO, ms)
-        s.setsockopt(zmq.SNDTIMEO, ms)
-        s.connect(self.zmq_url)
-        self.zmq_socket = s
-
-    def request(self, frames: list[bytes]) -> bytes:
-        """Send one multipart request and return the reply.
-
-        Raises:
-            ViewerError: if the server does not answer within the timeout.
-        """
-        import zmq
-
-        if self.zmq_socket is None:
-            raise ViewerError("viewer: the meshcat connection is closed")
-        try:
-            self.zmq_socket.send_multipart(frames)
-            return self.zmq_socket.recv()
-        except zmq.ZMQError as e:
-            self.connect_zmq()  # a REQ socket that timed out cannot be reused
-            raise ViewerError(f"viewer: the meshcat server at {self.zmq_url} did not answer within "
-                              f"{self.timeout:g} s ({e})") from None
-
-    def send(self, command: Any) -> None:
-        """Record ``command`` and send it to the server."""
-        data, raw = self.lower(command)
-        self.record(data, raw)
-        reply = self.request([data["type"].encode(), str(data.get("path", "")).encode(), raw])
-        if reply != b"ok":
-            raise ViewerError(f"viewer: the meshcat server refused {data['type']}: {reply[:80]!r}")
-
-    def wait(self) -> str:
-        """Block until a browser is connected (bounded by the request timeout)."""
-        return self.request([b"wait"]).decode("utf-8")
-
-    def open(self) -> LiveWindow:
-        """Open the viewer's URL in the default web browser."""
-        import webbrowser
-
-        webbrowser.open(self.web_url, new=2)
-        return self
-
-    def close(self) -> None:
-        """Close the ZeroMQ connection (the server keeps running)."""
-        if self.zmq_socket is not None:
-            self.zmq_socket.close(0)
-            self.zmq_socket = None
-        self._context.term()
-
-
-class MeshcatServer:
-    """A ``meshcat-server`` process bound to the loopback interface, started and stopped here.
-
-    Use it as a context manager::
-
-        with MeshcatServer() as server:
-            vis = server.visualizer()
-            add_swing(vis, swing)
-            print(server.web_url)
-
-    Args:
-        host: interface to bind; only loopback addresses are accepted.
-        start_timeout: seconds to wait for the server to come up.
-        request_timeout: seconds to wait for each answer of the server.
-        lifetime: if given, the server exits by itself after this many seconds.
-
-    Raises:
-        ViewerError: from :meth:`start` if the loopback is unusable, the
-            server exits early or does not come up in time.
-    """
-
-    def __init__(self, host: str = DEFAULT_HOST, *, start_timeout: float = START_TIMEOUT,
-                 request_timeout: float = REQUEST_TIMEOUT, lifetime: float | None = None) -> None:
-        if host not in ("127.0.0.1", "localhost") and not host.startswith("127."):
-            raise ViewerError(f"host: the viewer binds to a loopback address only, got {host!r}")
-        self.host = "127.0.0.1" if host == "localhost" else host
-        self.start_timeout = float(start_timeout)
-        self.request_timeout = float(request_timeout)
-        self.lifetime = lifetime
-        self.proc: subprocess.Popen | None = None
-        self.window: LiveWindow | None = None
-        self.zmq_url: str | None = None
-        self.web_url: str | None = None
-        self._stderr = None
-
-    @property
-    def pid(self) -> int | None:
-        """Process id of the server, or None when not started."""
-        return self.proc.pid if self.proc is not None else None
-
-    @property
-    def running(self) -> bool:
-        """Whether the server process is alive."""
-        return self.proc is not None and self.proc.poll() is None
-
-    def command(self) -> list[str]:
-        """The server's command line."""
-        return [sys.executable, "-u", "-W", "ignore::DeprecationWarning", "-c", _SERVER_CODE,
-                str(os.getpid()), self.host,
-                repr(float(self.lifetime or 0.0)), SERVER_MARKER]
-
-    def _stderr_tail(self) -> str:
-        if self._stderr is None:
-            return ""
-        with contextlib.suppress(OSError, ValueError):
-            self._stderr.seek(0)
-            lines = self._stderr.read().decode("utf-8", "replace").strip().splitlines()
-            return lines[-1] if lines else ""
-        return ""
-
-    def start(self) -> MeshcatServer:
-        """Start the server and connect to it (no-op if running)."""
-        meshcat = _import_meshcat()
-
-        if self.running:
-            return self
-        check_loopback(self.host)
-        env = dict(os.environ)
-        meshcat_root = str(Path(meshcat.__file__).resolve().parent.parent)
-        env["PYTHONPATH"] = os.pathsep.join(p for p in (meshcat_root, env.get("PYTHONPATH")) if p)
-        self._stderr = tempfile.TemporaryFile()
-        try:
-            self.proc = subprocess.Popen(self.command(), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                         stderr=self._stderr, env=env, start_new_session=True,
-                                         close_fds=True)
-        except OSError as e:
-            raise ViewerError(f"viewer: cannot start the meshcat server: {e.strerror}") from None
-        atexit.register(self.stop)
-        lines: queue.Queue[str | None] = queue.Queue()
-
-        def pump(stream) -> None:  # drain stdout for the server's whole life
-            with contextlib.suppress(OSError, ValueError):  # ValueError: closed by stop()
-                for raw in iter(stream.readline, b""):
-                    lines.put(raw.decode("utf-8", "replace").strip())
-            lines.put(None)
-
-        threading.Thread(target=pump, args=(self.proc.stdout,), daemon=True).start()
-        urls: dict[str, str] = {}
-        deadline = time.monotonic() + self.start_timeout
-        while len(urls) < 2:
-            try:
-                line = lines.get(timeout=max(0.0, deadline - time.monotonic()))
-            except queue.Empty:
-                tail = self._stderr_tail()
-                self.stop()
-                raise ViewerError(f"viewer: the meshcat server did not start on {self.host} within "
-                                  f"{self.start_timeout:g} s" + (f" ({tail})" if tail else "")) from None
-            if line is None:  # its stdout closed: it exited (or is exiting)
-                with contextlib.suppress(subprocess.TimeoutExpired):
-                    self.proc.wait(2.0)
-                code, tail = self.proc.returncode, self._stderr_tail()
-                self.stop()
-                raise ViewerError("viewer: the meshcat server exited at start-up"
-                                  + (f" with status {code}" if code is not None else "")
-                                  + (f": {tail}" if tail else ""))
-            for key in ("zmq_url", "web_url"):
-                if line.startswith(key + "="):
-                    urls[key] = line.split("=", 1)[1]
-        self.zmq_url, self.web_url = urls["zmq_url"], urls["web_url"]
-        self.window = LiveWindow(self.zmq_url, self.web_url, timeout=self.request_timeout,
-                                 server_proc=self.proc)
-        return self
-
-    def visualizer(self) -> meshcat.Visualizer:
-        """A ``meshcat.Visualizer`` on this server (started if needed)."""
-        meshcat = _import_meshcat()
-
-        self.start()
-        return meshcat.Visualizer(window=self.window)
-
-    def serve(self, duration: float | None = None, *, poll: float = 0.2) -> None:
-        """Keep the viewer up for ``duration`` seconds (None: until interrupted).
-
-        Raises:
-            ViewerError: if the server process dies meanwhile.
-        """
-        end = None if duration is None else time.monotonic() + max(0.0, float(duration))
-        while end is None or time.monotonic() < end:
-            if not self.running:
-                raise ViewerError("viewer: the meshcat server stopped unexpectedly"
-                                  + (f": {self._stderr_tail()}" if self._stderr_tail() else ""))
-            time.sleep(poll if end is None else max(0.0, min(poll, end - time.monotonic())))
-
-    def stop(self, timeout: float = 3.0) -> None:
-        """Close the connection and end the server process (idempotent)."""
-        with contextlib.suppress(Exception):
-            atexit.unregister(self.stop)
-        if self.window is not None:
-            with contextlib.suppress(Exception):
-                self.window.close()
-            self.window = None
-        proc, self.proc = self.proc, None
-        if proc is not None:
-            if proc.poll() is None:
-                with contextlib.suppress(OSError):
-                    proc.terminate()
-                try:
-                    proc.wait(timeout)
-                except subprocess.TimeoutExpired:
-                    with contextlib.suppress(OSError):
-                        proc.kill()
-                    proc.wait(timeout)
-            if proc.stdout is not None:
-                with contextlib.suppress(OSError):
-                    proc.stdout.close()
-        if self._stderr is not None:
-            with contextlib.suppress(OSError):
-                self._stderr.close()
-            self._stderr = None
-
-    def __enter__(self) -> MeshcatServer:
-        return self.start()
-
-    def __exit__(self, *exc) -> None:
-        self.stop()
 
 
 # -- scene --------------------------------------------------------------------------------
@@ -968,14 +433,14 @@ def add_swing(vis: meshcat.Visualizer, swings: LegSwing | Sequence[LegSwing], *,
 
     items = _as_swings(swings)
     if normalize not in ("own", "shared"):
-        raise TrajectoryError(f"normalize: must be 'own' or 'shared', got {normalize!r}")
+        raise ParameterError(f"normalize: must be 'own' or 'shared', got {normalize!r}")
     if isinstance(grow, bool) or not (isinstance(grow, (int, float)) and math.isfinite(grow)
                                       and 0 <= grow <= 5):
-        raise TrajectoryError(f"grow: must be a number in [0, 5], got {grow!r}")
+        raise ParameterError(f"grow: must be a number in [0, 5], got {grow!r}")
     if isinstance(fps, bool) or not (isinstance(fps, int) and 1 <= fps <= 1000):
-        raise TrajectoryError(f"fps: must be an integer in [1, 1000], got {fps!r}")
+        raise ParameterError(f"fps: must be an integer in [1, 1000], got {fps!r}")
     if not (isinstance(gap, (int, float)) and math.isfinite(gap) and 0 <= gap <= 100):
-        raise TrajectoryError(f"gap: must be a number in [0, 100] m, got {gap!r}")
+        raise ParameterError(f"gap: must be a number in [0, 100] m, got {gap!r}")
 
     # keys, forward kinematics, extents (leg frame) and peaks of each design
     reach = 0.1  # housings, bars and the pelvis block around the geometry origins [m]
@@ -1099,43 +564,3 @@ def write_swing_html(path: str | os.PathLike[str], swings: LegSwing | Sequence[L
 
     check_output_path(path)
     return atomic_write(path, swing_html(swings, **options))
-
-
-def notebook_frame(page: str, height: int = 420):
-    """An IPython HTML object showing a static page in an ``<iframe srcdoc>`` (no server).
-
-    Args:
-        page: an HTML page, e.g. from :func:`swing_html`.
-        height: frame height [px].
-    """
-    from IPython.display import HTML
-
-    doc = page.replace("&", "&amp;").replace('"', "&quot;")
-    return HTML(f'<div style="height: {int(height)}px; width: 100%; resize: both; overflow: hidden">'
-                f'<iframe srcdoc="{doc}" style="width: 100%; height: 100%; border: none"></iframe></div>')
-
-
-def server_processes(parent: int | None = None) -> list[int]:
-    """Process ids of running meshcat servers started by :class:`MeshcatServer` (Linux ``/proc``).
-
-    Args:
-        parent: only those started by this process id (default: any).
-    """
-    out = []
-    marker = SERVER_MARKER.encode()
-    for p in Path("/proc").glob("[0-9]*"):
-        try:
-            parts = (p / "cmdline").read_bytes().split(b"\0")
-        except OSError:
-            continue
-        if marker not in parts:
-            continue
-        if parent is not None:
-            try:
-                started_by = int(parts[parts.index(b"-c") + 2])
-            except (ValueError, IndexError):
-                continue
-            if started_by != parent:
-                continue
-        out.append(int(p.name))
-    return sorted(out)
