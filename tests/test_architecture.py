@@ -1,4 +1,5 @@
-"""The layout's rules, checked on the sources: no folder imports another folder's private names."""
+"""The layout's rules, checked on the sources: no folder imports another folder's private names,
+and a folder imports only from the folders before it in the flow (README, "Architecture")."""
 
 from __future__ import annotations
 
@@ -56,3 +57,34 @@ def test_scanner_sees_a_private_import(tmp_path):
 
 def test_no_module_imports_a_private_name_of_another_folder():
     assert _violations() == []
+
+
+ORDER = ("exceptions", "checks", "io", "leg", "dynamics", "analysis", "actuators", "crosscheck", "plots",
+         "viewer", "paper", "cli", "__init__", "__main__")
+"""The folders (and top-level modules) in the order of the flow design -> ... -> reports."""
+ALLOWED_BACKWARD = {("dynamics", "exopin.analysis.metrics")}
+"""The one backward import: the batched engines reduce through the one metric kernel."""
+
+
+def _backward_imports() -> list[str]:
+    bad = []
+    for path in sorted(SRC.rglob("*.py")):
+        rel = path.relative_to(SRC)
+        here = rel.parts[0] if len(rel.parts) > 1 else rel.stem
+        if here not in ORDER:
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            mods = []
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("exopin."):
+                mods = [node.module]
+            elif isinstance(node, ast.Import):
+                mods = [a.name for a in node.names if a.name.startswith("exopin.")]
+            for mod in mods:
+                there = mod.split(".")[1]
+                if there in ORDER and ORDER.index(there) > ORDER.index(here) and (here, mod) not in ALLOWED_BACKWARD:
+                    bad.append(f"{rel}:{node.lineno}: {here} imports {mod}")
+    return bad
+
+
+def test_folders_import_only_earlier_stages():
+    assert _backward_imports() == []

@@ -154,3 +154,34 @@ def test_grid_minimum_parabola():
     np.testing.assert_allclose(grid_minimum(x, y), centre, rtol=1e-10)
     edge = np.stack([x, -x], axis=1)  # minima at the edges: no interior minimum
     assert np.all(np.isnan(grid_minimum(x, edge)))
+
+
+def test_reduce_period_subset_equals_the_full_reduction(rng):
+    """Asking for some metrics gives exactly those of the full reduction (one kernel, any subset)."""
+    from exopin.analysis.metrics import reduce_period
+
+    t = rng.normal(size=(3, 2, 40))
+    s1 = rng.normal(size=(2, 40))
+    ww = rng.uniform(0.5, 5.0, size=(3, 1))
+    ref = rng.uniform(1.0, 2.0, size=(3, 2))
+    full = reduce_period(t.copy(), s1, ww, ref)
+    assert tuple(full) == METRICS
+    for m in METRICS:
+        one = reduce_period(t.copy(), s1, ww, ref, metrics=(m,))
+        assert list(one) == [m]
+        np.testing.assert_array_equal(one[m], full[m])
+
+
+def test_linearised_matrices_are_linearise_without_damping():
+    from exopin.dynamics import crba, linearise
+
+    leg = load_model(EXOROBOWALKER)
+    M, K, B = linearise(leg)
+    M2, K2 = linearised_matrices(leg)
+    np.testing.assert_array_equal(M, M2)
+    np.testing.assert_array_equal(K, K2)
+    np.testing.assert_array_equal(K, K.T)
+    q = np.array([0.3, 0.7])
+    Mq = crba(leg.model, leg.model.createData(), q)
+    np.testing.assert_array_equal(Mq, Mq.T)
+    np.testing.assert_allclose(np.diag(B), leg.viscous, rtol=0, atol=0)

@@ -40,6 +40,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow
+
 TIMEOUT = 5.0
 """Budget of one run [s] (CPU time of the child; the wall clock too on an idle machine)."""
 MAX_WALL = 30.0

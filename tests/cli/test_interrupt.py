@@ -25,6 +25,8 @@ import pytest
 
 from exopin.io import TMP_PREFIX
 
+pytestmark = pytest.mark.slow
+
 VARIANTS_GRID = ("--ratio", "30:200:30", "--thigh", "0.3:0.5:10")
 """300 URDFs: a few seconds of work."""
 N_VARIANTS = 300

@@ -297,3 +297,17 @@ def test_velocity_exactly_zero_at_reversals():
     assert set(np.flatnonzero(zero[:, 0])) == {n // 4, 3 * n // 4}
     odd = PaperSwing().sample(3.0, 101)
     assert set(np.flatnonzero(odd.qd[:, 1] == 0.0)) == {0} and not np.any(odd.qd[:, 0] == 0.0)
+
+
+def test_at_times_is_the_swing_at_any_times():
+    """at_times at the sample times gives sample(); its velocity is the time derivative of q."""
+    traj = PaperSwing()
+    w = 3.0
+    s = traj.sample(w, 64)
+    a = traj.at_times(w, s.t)
+    for x, y in ((a.q, s.q), (a.qd, s.qd), (a.qdd, s.qdd)):
+        np.testing.assert_allclose(x, y, rtol=1e-12, atol=1e-12)
+    t = np.linspace(0.1, 0.5, 7)
+    h = 1e-6
+    fd = (traj.at_times(w, t + h).q - traj.at_times(w, t - h).q) / (2 * h)
+    np.testing.assert_allclose(traj.at_times(w, t).qd, fd, rtol=1e-6, atol=1e-8)

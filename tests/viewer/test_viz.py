@@ -563,6 +563,7 @@ def _check_look(look: dict, min_pixels: int = 1500) -> None:
     assert 0.1 < phase < period - 0.1  # the two screenshots are not one period apart
 
 
+@pytest.mark.slow
 def test_browser_shows_the_static_page_animated(browser, slow_samples, tmp_path):
     path = viz.write_swing_html(tmp_path / "swing.html", _swing(EXOROBOWALKER, slow_samples))
     look = _look(browser, path.resolve().as_uri())
@@ -570,6 +571,7 @@ def test_browser_shows_the_static_page_animated(browser, slow_samples, tmp_path)
     assert all(r.startswith("data:") for r in look["resources"]), look["resources"]
 
 
+@pytest.mark.slow
 def test_browser_shows_the_live_viewer(browser, slow_samples):
     designs = [_swing(EXOROBOWALKER, slow_samples, "standard"),
                _swing(EXOROBOWALKER.scaled(mass=2, inertia=2).with_ratio(50, keep_inertia=True), slow_samples,
@@ -594,6 +596,7 @@ def test_notebook_is_saved_without_outputs():
             assert cell.outputs == [] and cell.execution_count is None
 
 
+@pytest.mark.slow
 def test_notebook_runs(monkeypatch):
     import nbformat
     from nbclient import NotebookClient
@@ -610,3 +613,24 @@ def test_notebook_runs(monkeypatch):
     while set(viz.server_processes()) - before and time.monotonic() < deadline:
         time.sleep(0.05)
     assert set(viz.server_processes()) - before == set()
+
+
+def test_leg_swing_compute_is_inverse_dynamics():
+    leg = load_model(EXOROBOWALKER)
+    samples = PaperSwing().sample(OMEGA, N)
+    tr = inverse_dynamics(leg, samples)
+    total = viz.LegSwing.compute(leg, samples)
+    ideal = viz.LegSwing.compute(leg, samples, torque="ideal", label="x")
+    np.testing.assert_array_equal(total.tau, tr.total)
+    np.testing.assert_array_equal(ideal.tau, tr.ideal)
+    assert ideal.title == "x" and total.period == pytest.approx(2 * math.pi / OMEGA)
+    with pytest.raises(ParameterError, match="^torque: must be total or ideal"):
+        viz.LegSwing.compute(leg, samples, torque="peak")
+
+
+def test_bridge_is_a_module_that_starts_nothing_on_import():
+    import importlib
+
+    bridge = importlib.import_module("exopin.viewer._bridge")
+    assert callable(bridge.main)
+    assert viz.MeshcatServer().command()[4:6] == ["-m", "exopin.viewer._bridge"]
