@@ -71,12 +71,29 @@ def random_states(rng: np.random.Generator, n: int):
 
 
 def leg_params(design):
-    """The oracle's parameter record of a design (read from the design's fields)."""
-    import oracle as cf
+    """The oracle's parameter record of a design.
 
+    Only the design's *inputs* are read (lengths, masses, ratios, a directly given Je,
+    the friction switch, the rotor-side inertias J_m, J_HD, J_F); Je, tau_c and b are computed here from
+    eqs. 1-2 as the oracle types them, never taken from exopin's own properties.
+    """
+    import oracle as cf
+    from exopin.leg.friction import CSD20
+
+    def je(act):
+        if act.je is not None:
+            return act.je
+        return float(cf.je_eq1(act.ratio, act.j_motor, act.j_hd, act.j_flange))
+
+    def friction(act):
+        if not act.friction:
+            return 0.0, 0.0
+        assert act.law == CSD20, "the oracle knows only the paper's friction law (eq. 2)"
+        return float(cf.tau_c_eq2(act.ratio)), float(cf.b_eq2(act.ratio))
+
+    (tc1, b1), (tc2, b2) = friction(design.hip), friction(design.knee)
     return cf.Leg(l1=design.thigh, l2=design.shank, m1=design.knee.mass, m2=design.ankle.mass,
-                  je1=design.je[0], je2=design.je[1], tc1=design.coulomb[0], tc2=design.coulomb[1],
-                  b1=design.viscous[0], b2=design.viscous[1], g=design.gravity)
+                  je1=je(design.hip), je2=je(design.knee), tc1=tc1, tc2=tc2, b1=b1, b2=b2, g=design.gravity)
 
 
 def rel_err(got, want, axis=None) -> float:

@@ -251,3 +251,17 @@ def test_pinocchio_kinematics_matches_fig2_geometry(random_legs, rng):
             pos = data.oMf[fid].translation
             x, z = ankle_position(p, q)
             np.testing.assert_allclose([pos[0], pos[1], pos[2]], [x, 0.0, z], atol=1e-12)
+
+
+def test_oracle_params_are_computed_by_the_oracle(rng):
+    """leg_params computes Je, tau_c, b from eqs. 1-2 itself: a design whose law or rotor
+    inertia the code misreads would disagree with it (the default ExoRoboWalker, N = 160)."""
+    from conftest import leg_params
+    from exopin.leg.design import EXOROBOWALKER
+
+    p = leg_params(EXOROBOWALKER)
+    n = EXOROBOWALKER.hip.ratio
+    assert p.je1 == pytest.approx((1.81e-5 + 9.0e-6 + 2.0e-6) * n**2, rel=1e-15)
+    assert p.tc1 == pytest.approx(2.67 + 0.0167 * n, rel=1e-15)
+    assert p.b1 == pytest.approx(0.0003 * n**2 - 0.0064 * n - 0.0079, rel=1e-15)
+    assert p.je1 == pytest.approx(0.74496, abs=5e-6)  # the paper's Je(160) = 0.745 kg m^2
