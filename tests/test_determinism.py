@@ -35,6 +35,31 @@ def digests(folder: Path) -> dict[str, str]:
             for p in sorted(folder.rglob("*")) if p.is_file()}
 
 
+def differences(a: Path, b: Path) -> list[str]:
+    """Files that exist in only one of two output folders, or differ in a byte."""
+    da, db = digests(a), digests(b)
+    return sorted(set(da) ^ set(db)) + sorted(k for k in set(da) & set(db) if da[k] != db[k])
+
+
+def test_the_check_catches_a_non_deterministic_writer(tmp_path):
+    """A writer that puts the time or the process into its output, or skips a file, is caught."""
+    import time
+
+    from exopin.io import atomic_write
+
+    def run(folder: Path, extra: bool) -> None:
+        folder.mkdir()
+        atomic_write(folder / "table.csv", b"a,b\n1,2\n")
+        atomic_write(folder / "stamp.txt", f"{time.perf_counter_ns()} {os.getpid()}".encode())
+        if extra:
+            atomic_write(folder / "extra.csv", b"x\n")
+
+    run(tmp_path / "one", extra=False)
+    run(tmp_path / "two", extra=True)
+    assert differences(tmp_path / "one", tmp_path / "two") == ["extra.csv", "stamp.txt"]
+    assert differences(tmp_path / "one", tmp_path / "one") == []
+
+
 def test_two_reproduce_runs_are_byte_identical(tmp_path):
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
@@ -42,10 +67,9 @@ def test_two_reproduce_runs_are_byte_identical(tmp_path):
     for p in procs:
         _, err = p.communicate(timeout=900)
         assert p.returncode == 0, err.decode()
-    a, b = digests(tmp_path / "a" / "first_run"), digests(tmp_path / "b" / "second")
-    assert sorted(a) == sorted(b)
+    a = digests(tmp_path / "a" / "first_run")
     kinds = {Path(k).suffix for k in a}
     assert {".csv", ".urdf", ".png", ".svg", ".md", ".html"} <= kinds
-    differ = sorted(k for k in a if a[k] != b[k])
+    differ = differences(tmp_path / "a" / "first_run", tmp_path / "b" / "second")
     assert not differ, f"differ between the two runs: {differ}"
     assert sum(k.endswith(".urdf") for k in a) >= 10 and sum(k.endswith(".png") for k in a) == 7
