@@ -187,6 +187,17 @@ class HarmonicTrajectory:
             s1, s2 = backward_phase_derivatives(q)
         return PhaseSamples(phi, q, s1, s2)
 
+    def at_times(self, omega: float, t) -> Samples:
+        r"""Joint states at times ``t`` [s] at frequency ``omega``: :math:`q(\omega t)`,
+        :math:`\dot q = \omega\,q'(\omega t)`, :math:`\ddot q = \omega^2 q''(\omega t)` (analytic)."""
+        t = np.asarray(t, dtype=float)
+        phi = omega * t
+        cols = [jm.evaluate(phi) for jm in self.joints]
+        q = np.stack([c[0] for c in cols], axis=1)
+        qd = omega * np.stack([c[1] for c in cols], axis=1)
+        qdd = omega * omega * np.stack([c[2] for c in cols], axis=1)
+        return Samples(float(omega), t, q, qd, qdd)
+
     def sample(self, omega: float, n: int = DEFAULT_SAMPLES, derivative: str = "analytic") -> Samples:
         """Joint states over one period at frequency ``omega`` [rad/s]."""
         return self.phase_samples(n, derivative).at(omega)
@@ -197,6 +208,10 @@ def PaperSwing(hip_amplitude_deg: float = 20.0, hip_phase_deg: float = 180.0,
                knee_offset_deg: float | None = None, knee_phase_deg: float | None = None,
                hip_offset_deg: float = 0.0) -> HarmonicTrajectory:
     r"""The paper's swing (docs/conventions.md), every number a parameter.
+
+    A factory, not a class: it returns a :class:`HarmonicTrajectory` (there is no
+    ``PaperSwing`` type to test with ``isinstance``). Its capitalised name is the one
+    users already call, ``PaperSwing()`` reading as "the paper's swing", so it is kept.
 
     Hip: :math:`\theta_1 = c_1 + A_1 \sin(\omega t + \phi_1)`, default
     :math:`20^\circ\sin(\omega t + 180^\circ)`.
