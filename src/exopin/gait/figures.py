@@ -3,27 +3,22 @@ the stance/swing boundary; and a design sweep (peak / RMS torque and work per st
 
 from __future__ import annotations
 
-import io
-
 import numpy as np
 
 from exopin.gait.torques import KINDS
+from exopin.plots.style import figure_bytes, new_figure, styled
 
 KIND_LABEL = {"interaction": "interaction (exo alone)", "air": "in air (exo + passive leg)",
               "walking": "walking (approx.: exo + assist x moment)"}
 
 
 def png(fig) -> bytes:
-    """PNG bytes without time stamps (deterministic)."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", metadata={"Software": None})
-    return buf.getvalue()
+    """PNG bytes in exopin's one style, without time stamps (deterministic)."""
+    return figure_bytes(fig, "png", dpi=90)
 
 
 def _figure(rows: int, cols: int, w: float = 4.0, h: float = 2.6):
-    from matplotlib.figure import Figure
-
-    return Figure(figsize=(w * cols, h * rows), dpi=90, layout="constrained")
+    return new_figure(figsize=(w * cols, h * rows), dpi=90, layout="constrained")
 
 
 def _foot_off(ax, foot_off, first: bool) -> None:
@@ -31,6 +26,7 @@ def _foot_off(ax, foot_off, first: bool) -> None:
         ax.axvline(100 * foot_off, color="0.4", ls=":", lw=1.0, label="foot off (stance | swing)" if first else None)
 
 
+@styled()
 def angles_figure(results, title: str = ""):
     """One panel per joint: the fitted angle [deg] per stride, the fitted samples and their SD band."""
     joints = results[0].trajectory.joints
@@ -58,6 +54,7 @@ def angles_figure(results, title: str = ""):
     return fig
 
 
+@styled()
 def _kind_grid(results, quantity: str, unit: str, title: str):
     joints = results[0].joints
     fig = _figure(len(joints), len(KINDS))
@@ -90,6 +87,7 @@ def power_figure(results):
                                              "does work on the leg)")
 
 
+@styled()
 def vary_figure(table, param: str):
     """Peak and RMS torque and work per stride [J] against a design parameter, per joint and kind."""
     metrics = (("torque_peak", "peak |torque| [N m]"), ("torque_rms", "RMS torque [N m]"),
