@@ -102,7 +102,7 @@ COMMANDS: dict[str, Command] = {
     "identify": Command(base=("log.csv",), number="--thigh", urdf="--base", output=("file", "id.urdf"),
                         required=(("log.csv",),), inputs=("log.csv",)),
     "gait": Command(base=("--subject-stature", "1.15", "--subject-mass", "21", "--samples", "32", "-q"),
-                    number="--assist", urdf="positional", output=("dir", "gait_out"), required=(("-o",),)),
+                    number="--stride-time", urdf="positional", output=("dir", "gait_out"), required=(("-o",),)),
 }
 """Every command the parser registers needs an entry (``test_every_command_has_an_entry``)."""
 
