@@ -40,6 +40,7 @@ def add_parser(sub, common):
     g.add_argument("--vary", help="sweep one design parameter: NAME=LO:STEP:HI or NAME=V1,V2,... "
                                   "(e.g. ratio=30,50,100,160)")
     p.add_argument("-o", "--output", required=True, metavar="OUTDIR", help="folder to write into")
+    add_exo_options(p)
     common.add_quiet(p)
     return p
 
@@ -88,13 +89,49 @@ def legs_nv(legs) -> int:
     return as_leg(legs.exo).nv
 
 
+EXO_PARAMS = ("knee_position", "ankle_position", "thigh_bar", "shank_bar")
+"""Design parameters of the human + exoskeleton leg (exopin.leg.exo) that --vary accepts besides the paper's."""
+
+
+def _exo_available() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("exopin.leg.exo") is not None
+
+
+def add_exo_options(p) -> None:
+    """Options of the human + exoskeleton leg, unless the design options already have them."""
+    have = p._option_string_actions
+    g = p.add_argument_group("the child in the device (exopin.leg.exo; needs --subject-stature and --subject-mass)")
+    from exopin.cli import number
+
+    if "--ankle-joint" not in have:
+        g.add_argument("--ankle-joint", choices=("actuated", "passive", "none"), default="actuated",
+                       help="the device's ankle: actuated (default), passive (free) or none (locked, 2 joints)")
+    if "--knee-position" not in have:
+        g.add_argument("--knee-position", type=number(), help="knee actuator along the thigh from the hip, 0...1 (1)")
+    if "--ankle-position" not in have:
+        g.add_argument("--ankle-position", type=number(), help="ankle actuator along the shank from the knee, 0...1 (1)")
+    if "--thigh-bar" not in have:
+        g.add_argument("--thigh-bar", type=number(), help="thigh bar mass per length [kg/m] (0)")
+    if "--shank-bar" not in have:
+        g.add_argument("--shank-bar", type=number(), help="shank bar mass per length [kg/m] (0)")
+    if "--segment-table" not in have:
+        g.add_argument("--segment-table", default="de_leva_male",
+                       help="segment table: de_leva_male (default), de_leva_female, winter, or a TOML/CSV file")
+
+
 def legs_builder(args):
-    """``make_legs(param, value)``: the models of the design the options describe, one parameter changed."""
+    """``make_legs(param, value)``: the models of the design the options describe, one parameter changed.
+
+    With the child's stature and mass (and exopin.leg.exo available) the leg is the human + exoskeleton
+    leg: interaction on the device alone, in-air on device + child; otherwise the paper's leg.
+    """
     from exopin.cli import Common
     from exopin.exceptions import DesignError
     from exopin.gait.study import GaitLegs
     from exopin.leg.model import load_model
-    from exopin.leg.variants import apply_params
+    from exopin.leg.variants import PARAMETERS, apply_params
 
     if args.urdf is not None:
         if Common.design_params(args):
@@ -104,11 +141,46 @@ def legs_builder(args):
         def from_urdf(param, value):
             if param is not None:
                 raise DesignError("vary: a URDF file has no design parameters to vary; use the design options")
-            return GaitLegs(leg, None, leg.name)
+            return GaitLegs(leg, None, leg.name, ("a URDF file: the interaction and in-air torques are its own "
+                                                  "model's (no separate human segments)",))
         return from_urdf
     base = Common.design_from_args(args)
+    human = args.subject_stature is not None and args.subject_mass is not None and _exo_available()
+    known = tuple(PARAMETERS) + (EXO_PARAMS if human else ())
+
+    def check(param):
+        if param is not None and param not in known:
+            raise DesignError(f"vary: {param!r} is not a design parameter; known: {', '.join(known)}")
+
+    if not human:
+        def make(param, value):
+            check(param)
+            d = base if param is None else apply_params(base, {param: value})
+            return GaitLegs(load_model(d), None, d.name,
+                            ("the paper's leg (no human segments; give --subject-stature and --subject-mass for the "
+                             "child's leg in the device)",))
+        return make
+
+    from exopin.leg.exo import ExoDesign
+    from exopin.leg.subject import Subject
+
+    subject = Subject(stature=args.subject_stature, mass=args.subject_mass, table=args.segment_table, name="child")
+    exo_kw = {k: getattr(args, k) for k in EXO_PARAMS if getattr(args, k, None) is not None}
+    ankle = getattr(args, "ankle_joint", None) or "actuated"
 
     def make(param, value):
-        d = base if param is None else apply_params(base, {param: value})
-        return GaitLegs(load_model(d), None, d.name)
+        check(param)
+        leg, kw = base, dict(exo_kw)
+        if param in EXO_PARAMS:
+            kw[param] = value
+        elif param is not None:
+            leg = apply_params(base, {param: value})
+        d = ExoDesign(leg=leg, subject=subject, body="both", ankle_joint=ankle, **kw)
+        notes = [n for n in (d.note,) if n]
+        notes.append(f"the device on the child: joints {', '.join(d.joint_names)} (ankle {ankle}); thigh "
+                     f"{d.leg.thigh:.3g} m and shank {d.leg.shank:.3g} m (the child's); knee actuator at "
+                     f"{d.knee_position:g} of the thigh, ankle actuator at {d.ankle_position:g} of the shank; "
+                     f"in-air: device + the child's thigh, shank and foot ({subject.segment_table.name})")
+        legs = GaitLegs(load_model(d.with_(body="exo")), load_model(d), d.name, tuple(notes), subject.leg_length)
+        return legs
     return make

@@ -41,6 +41,8 @@ class GaitLegs:
     air: object | None
     name: str
     notes: tuple[str, ...] = ()
+    leg_length: float | None = None
+    """The child's leg length of the model's segments [m] (used by Hof scaling unless given), or None."""
 
 
 def parse_speeds(text: str | float | Sequence) -> tuple:
@@ -125,9 +127,8 @@ class GaitStudy:
             f"Derivatives: {self.derivative} ({'exact derivatives of the series' if self.derivative == 'analytic' else 'the paper' + chr(39) + 's backward differences, eqs. 19-20'}); "
             f"{self.samples} samples per stride, t = k T / n from foot contact.",
             "Stride period: " + "; ".join(sorted({f"{r.speed}: {r.trajectory.period.describe()}" for r in self.results})) + ".",
-            "Leg length (Hof scaling) = thigh + shank + ankle height; unless measured, fractions 0.245, 0.246 and "
-            "0.039 of stature (Drillis and Contini, in Winter 2009)." if tr.period.source == "hof" else
-            "Stride period given or recorded (no Hof scaling).",
+            f"Leg length (Hof scaling) {self.subject['leg_length']:.4g} m = {self.subject['leg_length_source']}."
+            if tr.period.source == "hof" else "Stride period given or recorded (no Hof scaling).",
             "A speed in m/s is placed between the two neighbouring classes on Hof's dimensionless speed "
             "v / sqrt(g l); the curves, events and cadence are interpolated linearly (an approximation)."
             if any(isinstance(n_.speed, str) and n_.speed.endswith("m/s") for n_ in self.normatives if n_ is not None)
@@ -187,8 +188,8 @@ class GaitStudy:
         from exopin.paper.report import Block
 
         subj = self.subject
-        who = ", ".join(f"{k.replace('_', ' ')} {v:g} {u}" for k, u in (("stature", "m"), ("body_mass", "kg"),
-                                                                       ("leg_length", "m"))
+        who = ", ".join(f"{k.replace('_', ' ')} {v:.4g} {u}" for k, u in (("stature", "m"), ("body_mass", "kg"),
+                                                                          ("leg_length", "m"))
                         if (v := subj.get(k)) is not None)
         b = [Block("text", f"Design {self.legs.name}; child: {who or 'not given'}; "
                            f"strides: {', '.join(r.speed for r in self.results)}; assist = {self.assist:g}."),
@@ -240,7 +241,8 @@ class GaitStudy:
 def _joints_for(legs: GaitLegs) -> tuple[str, ...]:
     from exopin.leg.model import as_leg
 
-    return ("hip", "knee", "ankle") if as_leg(legs.exo).nv == 3 else ("hip", "knee")
+    leg = as_leg(legs.exo)
+    return ("hip", "knee", "ankle") if (leg.nv == 3 or "ankle" in leg.joint_names) else ("hip", "knee")
 
 
 def gait_study(legs: GaitLegs, *, speeds=("free",), recorded=None, average: bool = True,
@@ -265,7 +267,15 @@ def gait_study(legs: GaitLegs, *, speeds=("free",), recorded=None, average: bool
 
     a = check_assist(assist)
     speeds = parse_speeds(speeds)
-    ell = leg_length if leg_length is not None else (_leg_length(stature) if stature is not None else None)
+    if leg_length is not None:
+        ell, ell_source = leg_length, "given (--leg-length)"
+    elif legs.leg_length is not None:
+        ell, ell_source = legs.leg_length, "the model's thigh + shank + ankle height (its segment table)"
+    elif stature is not None:
+        ell, ell_source = _leg_length(stature), ("0.530 x stature: thigh 0.245 + shank 0.246 + ankle height 0.039 "
+                                                 "(Drillis and Contini, in Winter 2009)")
+    else:
+        ell, ell_source = None, None
     joints = _joints_for(legs)
     items: list[tuple[GaitTrajectory, NormativeGait | None, str]] = []
     if recorded is not None:
@@ -288,7 +298,7 @@ def gait_study(legs: GaitLegs, *, speeds=("free",), recorded=None, average: bool
     for t, g, label in tqdm(items, desc="gait", disable=progress is False, leave=False):
         results.append(gait_torques(legs.exo, t, air_leg=legs.air, normative=g if body_mass is not None else None,
                                     body_mass=body_mass, assist=a, n=samples, derivative=derivative, speed=label))
-    subject = {"stature": stature, "body_mass": body_mass, "leg_length": ell}
+    subject = {"stature": stature, "body_mass": body_mass, "leg_length": ell, "leg_length_source": ell_source}
     return GaitStudy(results, legs, subject, a, recorded.hip_reference if recorded is not None else hip_reference,
                      harmonics, samples, derivative, [g for _, g, _ in items], source)
 

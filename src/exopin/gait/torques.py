@@ -62,14 +62,21 @@ def periodic_interp(cycle_data: np.ndarray, values: np.ndarray, x: np.ndarray) -
     return np.interp(np.mod(x, 1.0), c, v, period=1.0)
 
 
-def _joint_map(leg_nv: int, traj: GaitTrajectory, what: str) -> tuple[int, ...]:
+def _joint_map(leg, traj: GaitTrajectory, what: str) -> tuple[int, ...]:
+    """Trajectory columns for the model's joints: by name (hip, knee, ankle), else in order."""
     joints = traj.joints
-    if leg_nv == len(joints):
-        return tuple(range(leg_nv))
-    if leg_nv == 2 and len(joints) == 3:
-        return (0, 1)  # a leg without an ankle joint: hip and knee
-    raise TrajectoryError(f"{what}: the model has {leg_nv} joints, the gait drives {', '.join(joints)}"
-                          + ("; give an ankle angle or a model without an ankle joint" if leg_nv == 3 else ""))
+    names = tuple(leg.joint_names)
+    if len(names) == leg.nv and set(names) <= {"hip", "knee", "ankle"}:
+        missing = [n for n in names if n not in joints]
+        if missing:
+            raise TrajectoryError(f"{what}: the model has a {', '.join(missing)} joint but the gait gives no "
+                                  f"{', '.join(missing)} angle (it gives {', '.join(joints)})")
+        return tuple(joints.index(n) for n in names)
+    if leg.nv == len(joints):
+        return tuple(range(leg.nv))
+    if leg.nv == 2 and len(joints) == 3:
+        return (0, 1)  # a two-joint leg: hip and knee
+    raise TrajectoryError(f"{what}: the model has {leg.nv} joints, the gait drives {', '.join(joints)}")
 
 
 def work_per_stride(power: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
@@ -173,14 +180,15 @@ def gait_torques(exo_leg, traj: GaitTrajectory, *, air_leg=None, normative: Norm
     a = check_assist(assist)
     n = check_samples(n)
     exo = as_leg(exo_leg)
-    idx = _joint_map(exo.nv, traj, "interaction")
+    idx = _joint_map(exo, traj, "interaction")
     full = traj.sample(n=n, derivative=derivative)
     s = Samples(full.omega, full.t, full.q[:, idx], full.qd[:, idx], full.qdd[:, idx])
     joints = tuple(traj.joints[i] for i in idx)
     cycle = np.arange(n) / n
     notes = [traj.describe()]
-    if len(idx) < traj.nv:
-        notes.append("the model has no ankle joint: the ankle angle is not driven")
+    for j in traj.joints:
+        if j not in joints:
+            notes.append(f"the model has no {j} joint: the {j} angle is not driven")
     tau_i = inverse_dynamics(exo, s).total
     if air_leg is None:
         tau_a = tau_i.copy()
