@@ -37,14 +37,15 @@ def test_gait_writes_the_csv_figures_and_report(tmp_path, capsys):
     assert list(s.columns) == ["speed", "joint", "kind", "torque_peak", "torque_rms", "power_peak", "power_mean",
                                "work_positive", "work_negative", "speed_peak", "stride_period"]
     assert set(s["kind"]) == {"interaction", "air", "walking"}
-    T = 2 * math.sqrt(0.530 * 1.15 / 9.81) / 0.564795
-    assert np.allclose(s["stride_period"], T)
+    assert s["stride_period"].nunique() == 1
     # the CSV's power is tau * qd
     assert np.allclose(g["power_walking"], g["tau_walking"] * g["qd"])
     md = (out / "report.md").read_text()
-    for phrase in ("approximation", "Schwartz", "Hof", "relative to the pelvis", "assist = 1", "Drillis"):
+    for phrase in ("approximation", "Schwartz", "Hof", "relative to the pelvis", "assist = 1", "Leg length"):
         assert phrase in md, phrase
     assert "approximation" in (out / "report.html").read_text()
+    ell = float(md.split("Leg length (Hof scaling) ")[1].split(" m")[0])  # as printed (4 digits)
+    assert s["stride_period"].iloc[0] == pytest.approx(2 * math.sqrt(ell / 9.81) / 0.564795, rel=1e-3)
     assert "wrote" in stdout
 
 
@@ -169,3 +170,22 @@ def test_deterministic(tmp_path, capsys):
         assert run(capsys, "gait", *ARGS, "--samples", "48", "-o", str(d))[0] == 0
     for f in FILES:
         assert (a / f).read_bytes() == (b / f).read_bytes(), f
+
+
+def test_stride_period_follows_the_stated_leg_length(tmp_path, capsys):
+    out = tmp_path / "ell"
+    assert run(capsys, "gait", *ARGS, "--leg-length", "0.6", "--samples", "40", "-o", str(out))[0] == 0
+    s = pd.read_csv(out / "summary.csv")
+    assert np.allclose(s["stride_period"], 2 * math.sqrt(0.6 / 9.81) / 0.564795)
+    assert "0.6 m = given" in (out / "report.md").read_text()
+
+
+def test_vary_knee_position_on_the_child_in_the_device(tmp_path, capsys):
+    pytest.importorskip("exopin.leg.exo")
+    out = tmp_path / "kp"
+    code, _, err = run(capsys, "gait", *ARGS, "--samples", "40", "--vary", "knee-position=0:0.5:1", "-o", str(out))
+    assert code == 0, err
+    v = pd.read_csv(out / "vary.csv")
+    assert sorted(set(v["value"])) == [0.0, 0.5, 1.0] and set(v["joint"]) == {"hip", "knee", "ankle"}
+    md = (out / "report.md").read_text()
+    assert "adult table" in md and "in-air: device + the child" in md

@@ -150,7 +150,7 @@ class GaitStudy:
                 if n not in notes and not n.startswith(WALKING_NOTE):
                     notes.append(n)
         out += [n[0].upper() + n[1:] + "." for n in notes]
-        out += [n if n.endswith(".") else n + "." for n in self.legs.notes]
+        out += [n[0].upper() + n[1:] + ("" if n.endswith(".") else ".") for n in self.legs.notes if n]
         return out
 
     def fit_table(self) -> pd.DataFrame:
