@@ -58,31 +58,33 @@ imported only when a function here needs it.
 from __future__ import annotations
 
 import math
-import os
 import re
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from exopin.exceptions import ExopinError, ValidationError
+from exopin.crosscheck.compare import (  # noqa: F401  (re-exported: the former validate module's API)
+    ALL_PARTS,
+    DEFAULT_OMEGAS,
+    DEFAULT_TOLERANCE,
+    EXACT_PARTS,
+    REFERENCE_ROBOT,
+    SCALE_FLOOR,
+    Comparison,
+    part_rows,
+    pinocchio_parts,
+    reference_leg,
+    reference_urdf_path,
+    relative_difference,
+)
+from exopin.exceptions import ValidationError
 from exopin.leg.model import LegModel, load_model
 
-if TYPE_CHECKING:
-    import pandas as pd
-
 MUJOCO_MISSING = "validate needs MuJoCo: pip install 'exopin[validate]'"
-EXACT_PARTS = ("inertial", "armature", "coriolis", "gravity", "viscous", "rigid_total")
-"""Parts that must agree to rounding (``rigid_total`` = their sum without Coulomb)."""
-ALL_PARTS = EXACT_PARTS + ("coulomb", "total")
-DEFAULT_OMEGAS = (0.5, 1.0, 2.0, 3.5, 5.0, 7.5, 10.0)
-"""Swing frequencies [rad/s] of the default check."""
-SCALE_FLOOR = 1e-6
-"""A part is measured against at least this fraction of the joint's largest rigid-body torque."""
-DEFAULT_TOLERANCE = 1e-8
-"""Largest accepted relative difference of the exact parts."""
-REFERENCE_ROBOT = "double_pendulum_simple"
+SOURCES = ("urdf", "mjcf")
+"""Where :func:`mujoco_leg` takes the model from: the URDF (armature, damping and
+frictionloss then set from exopin's model) or exopin's MJCF (everything from the file)."""
 MUJOCO_COMPILER = (
     '<mujoco><compiler angle="radian" inertiafromgeom="false" fusestatic="false" '
     'discardvisual="true" balanceinertia="false"/></mujoco>'
@@ -134,15 +136,19 @@ class MujocoLeg:
     """A MuJoCo model of a :class:`~exopin.leg.model.LegModel`, joint by joint in Pinocchio's order.
 
     Attributes:
-        model: the ``mujoco.MjModel`` (armature, damping, frictionloss set from Pinocchio;
-            contacts and joint limits disabled).
+        model: the ``mujoco.MjModel`` (from the URDF: armature, damping, frictionloss and
+            gravity set from Pinocchio; from the MJCF: as the file says); contacts, joint
+            limits and equality constraints disabled.
         data: a ``mujoco.MjData``.
         dof: MuJoCo dof index of each Pinocchio velocity index.
-        read_damping, read_frictionloss: what MuJoCo itself read from ``<dynamics>``
-            (Pinocchio order), before being overwritten.
+        read_damping, read_frictionloss: what MuJoCo itself read (from ``<dynamics>`` or
+            the MJCF joints; Pinocchio order), before any overwriting.
         kinematic_error: largest body-position difference between the engines over
             random configurations [m] (checks joint order and axis signs).
         warnings: MuJoCo's compile warnings (collected, not printed or logged to a file).
+        source: ``"urdf"`` or ``"mjcf"``.
+        read_armature: the armature MuJoCo read (0 from a URDF: it has no place for it).
+        read_gravity: the gravity vector MuJoCo read [m/s^2].
     """
 
     model: Any
@@ -152,15 +158,43 @@ class MujocoLeg:
     read_frictionloss: np.ndarray
     kinematic_error: float
     warnings: tuple[str, ...] = ()
+    source: str = "urdf"
+    read_armature: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    read_gravity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    def agreement(self, leg: LegModel, rtol: float = 1e-12) -> tuple[bool, bool, bool]:
+        """Whether MuJoCo's damping, frictionloss and armature equal exopin's (``rtol``).
+
+        From a URDF the armature is exopin's by construction (MuJoCo reads none); from
+        the MJCF all three, and gravity, are what the file says.
+        """
+        def same(a, b) -> bool:
+            return bool(np.allclose(a, b, rtol=rtol, atol=0))
+
+        d = same(self.read_damping, leg.viscous)
+        f = same(self.read_frictionloss, leg.coulomb)
+        if self.source == "urdf":
+            return d, f, True
+        a = same(self.read_armature, leg.armature)
+        g = same(self.read_gravity, np.asarray(leg.model.gravity.linear, dtype=float))
+        return d, f, a and g
 
 
 def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
                solimp: tuple[float, ...] | None = None, kinematic_tol: float = 1e-9,
-               seed: int = 0) -> MujocoLeg:
-    """Compile ``leg.urdf`` in MuJoCo and map its joints onto Pinocchio's.
+               seed: int = 0, source: str = "urdf", xml: str | None = None) -> MujocoLeg:
+    """Compile the leg in MuJoCo and map its joints onto Pinocchio's.
+
+    With ``source="urdf"`` MuJoCo compiles ``leg.urdf`` and its armature, damping,
+    frictionloss and gravity are then set from exopin's model (MuJoCo's URDF
+    importer drops the armature). With ``source="mjcf"`` it compiles exopin's MJCF
+    (:func:`exopin.leg.mjcf.render_mjcf`, or ``xml``) and keeps everything the file
+    says, so the comparison checks the file.
 
     Args:
-        leg: the Pinocchio leg (its URDF text is compiled).
+        leg: the Pinocchio leg.
+        source: ``"urdf"`` or ``"mjcf"``.
+        xml: MJCF text to compile instead of exopin's own (``source="mjcf"`` only).
         solref, solimp: override MuJoCo's friction-loss constraint parameters
             (``dof_solref``, ``dof_solimp``); None keeps MuJoCo's defaults.
         kinematic_tol: accepted body-position difference [m] between engines.
@@ -173,22 +207,32 @@ def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
     mujoco = import_mujoco()
     import pinocchio as pin
 
+    if source not in SOURCES:
+        raise ValidationError(f"source: must be one of {', '.join(SOURCES)}, got {source!r}")
+    if source == "mjcf" and xml is None:
+        from exopin.leg.mjcf import render_mjcf
+
+        xml = render_mjcf(leg)
+    what = "urdf" if source == "urdf" else "mjcf"
     warnings_: list[str] = []
     previous = mujoco.get_mju_user_warning()
     # MuJoCo's default handler prints compile warnings and appends them to MUJOCO_LOG.TXT in
     # the working directory; collect them instead (MujocoLeg.warnings)
     mujoco.set_mju_user_warning(lambda msg: warnings_.append(str(msg).strip()))
     try:
-        try:
-            mj = mujoco.MjModel.from_xml_string(with_mujoco_compiler(leg.urdf))
-        except ValueError as e:
-            if "inertia" not in str(e):
-                raise
-            mj = mujoco.MjModel.from_xml_string(
-                with_mujoco_compiler(leg.urdf, bound_inertia=BOUND_INERTIA))
+        if source == "mjcf":
+            mj = mujoco.MjModel.from_xml_string(xml)
+        else:
+            try:
+                mj = mujoco.MjModel.from_xml_string(with_mujoco_compiler(leg.urdf))
+            except ValueError as e:
+                if "inertia" not in str(e):
+                    raise
+                mj = mujoco.MjModel.from_xml_string(
+                    with_mujoco_compiler(leg.urdf, bound_inertia=BOUND_INERTIA))
     except ValueError as e:
         first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise ValidationError(f"urdf: MuJoCo cannot compile it: {first}") from None
+        raise ValidationError(f"{what}: MuJoCo cannot compile it: {first}") from None
     finally:
         mujoco.set_mju_user_warning(previous)
     pm = leg.model
@@ -212,11 +256,14 @@ def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
         qadr[j.idx_v] = mj.jnt_qposadr[mid]
     read_damping = np.array(mj.dof_damping[dof], dtype=float)
     read_floss = np.array(mj.dof_frictionloss[dof], dtype=float)
-    mj.dof_armature[dof] = pm.armature
-    mj.dof_damping[dof] = pm.damping
-    mj.dof_frictionloss[dof] = pm.friction
-    mj.jnt_stiffness[:] = 0.0
-    mj.opt.gravity[:] = np.asarray(pm.gravity.linear, dtype=float)
+    read_arm = np.array(mj.dof_armature[dof], dtype=float)
+    read_g = np.array(mj.opt.gravity, dtype=float)
+    if source == "urdf":
+        mj.dof_armature[dof] = pm.armature
+        mj.dof_damping[dof] = pm.damping
+        mj.dof_frictionloss[dof] = pm.friction
+        mj.jnt_stiffness[:] = 0.0
+        mj.opt.gravity[:] = np.asarray(pm.gravity.linear, dtype=float)
     mj.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT) | int(
         mujoco.mjtDisableBit.mjDSBL_LIMIT) | int(mujoco.mjtDisableBit.mjDSBL_EQUALITY)
     if solref is not None:
@@ -242,14 +289,20 @@ def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
             if bname in frames:
                 d = np.linalg.norm(data.xpos[b] - pd_.oMf[frames[bname]].translation)
                 err = max(err, float(d))
+        for k in range(mj.nsite):  # the MJCF's sites: links attached by fixed joints
+            sname = mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_SITE, k)
+            if sname in frames:
+                d = np.linalg.norm(data.site_xpos[k] - pd_.oMf[frames[sname]].translation)
+                err = max(err, float(d))
     if err > kinematic_tol:
         raise ValidationError(
-            f"urdf: MuJoCo and Pinocchio place the bodies {err:.3g} m apart at the same joint "
+            f"{what}: MuJoCo and Pinocchio place the bodies {err:.3g} m apart at the same joint "
             "angles (joint order or axis sign differ); the check needs the same kinematics")
     if not np.array_equal(qadr, dof):
         # for hinge-only trees qpos and qvel addresses coincide; keep one map
         raise ValidationError("urdf: MuJoCo's qpos and qvel layouts differ (not a hinge-only tree)")
-    return MujocoLeg(mj, data, dof, read_damping, read_floss, err, tuple(warnings_))
+    return MujocoLeg(mj, data, dof, read_damping, read_floss, err, tuple(warnings_), source,
+                     read_arm, read_g)
 
 
 def _inverse(ml: MujocoLeg, q, qd, qdd) -> np.ndarray:
@@ -366,45 +419,6 @@ def _reference_damping(m, idx) -> np.ndarray:
     return out
 
 
-def pinocchio_parts(leg: LegModel, samples) -> dict[str, np.ndarray]:
-    """The same parts from :func:`exopin.dynamics.inverse.inverse_dynamics` (the project's pipeline).
-
-    ``armature`` is ``inertial + coriolis + gravity - ideal`` (= ``Je qdd``), so
-    the ideal reference of eq. 14 is exercised too.
-    """
-    from exopin.dynamics.inverse import inverse_dynamics
-
-    tr = inverse_dynamics(leg, samples)
-    rigid = tr.inertial + tr.coriolis + tr.gravity + tr.viscous
-    return {"inertial": tr.inertial, "armature": tr.inertial + tr.coriolis + tr.gravity - tr.ideal,
-            "coriolis": tr.coriolis, "gravity": tr.gravity, "viscous": tr.viscous,
-            "rigid_total": rigid, "coulomb": tr.coulomb, "total": tr.total}
-
-
-def relative_difference(a: np.ndarray, b: np.ndarray, axis: int = 0, floor=0.0
-                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    r"""Largest difference along ``axis`` and its size relative to the part.
-
-    .. math:: r_j = \frac{\max_k |a_{kj} - b_{kj}|}
-                        {\max(\max_k |a_{kj}|,\ \max_k |b_{kj}|,\ f_j)}
-
-    with a floor :math:`f_j` (:func:`compare_swing` uses
-    :data:`SCALE_FLOOR` times the joint's largest rigid-body torque, so that a
-    part that is zero in exact arithmetic, e.g. the armature of a model
-    without Je, is not measured against its own rounding noise). 0 when the
-    denominator is 0 and the difference too.
-
-    Returns:
-        ``(max_abs_diff, scale, rel)`` per joint (``scale`` is the denominator).
-    """
-    diff = np.max(np.abs(a - b), axis=axis)
-    scale = np.maximum(np.max(np.abs(a), axis=axis), np.max(np.abs(b), axis=axis))
-    scale = np.maximum(scale, floor)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rel = np.where(scale > 0, diff / np.where(scale > 0, scale, 1.0), np.where(diff > 0, np.inf, 0.0))
-    return diff, scale, rel
-
-
 @dataclass(frozen=True)
 class CoulombCheck:
     """How MuJoCo's soft Coulomb differs from ``tau_c sgn(qd)``, per joint.
@@ -451,151 +465,6 @@ def coulomb_check(mj_parts: dict[str, Any], pin_coulomb: np.ndarray, qd: np.ndar
         lead_time=lead, band=band)
 
 
-@dataclass(frozen=True)
-class Comparison:
-    """MuJoCo against Pinocchio for one model along the paper's swing.
-
-    Attributes:
-        name: model name.
-        joints: joint names (Pinocchio order).
-        table: one row per ``(omega, part, joint)`` with ``max_abs_diff`` [N m], ``scale``
-            (largest ``|part|`` [N m]) and ``rel`` = max_abs_diff / scale.
-        coulomb: per-frequency :class:`CoulombCheck`.
-        read_damping_agrees, read_friction_agrees: MuJoCo read the URDF's ``<dynamics>``
-            as Pinocchio did.
-        kinematic_error: largest body-position difference [m] between the engines.
-        tau_c: Coulomb torque per joint [N m].
-        mujoco_warnings: MuJoCo's compile warnings for this URDF.
-    """
-
-    name: str
-    joints: tuple[str, ...]
-    table: pd.DataFrame
-    coulomb: dict[float, CoulombCheck]
-    read_damping_agrees: bool
-    read_friction_agrees: bool
-    kinematic_error: float
-    tau_c: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    mujoco_warnings: tuple[str, ...] = ()
-
-    def summary(self) -> pd.DataFrame:
-        """Largest difference per part and joint over all frequencies (wide: one row per part)."""
-        import pandas as pd
-
-        g = self.table.groupby(["part", "joint"], sort=False)
-        agg = g.agg(max_abs_diff=("max_abs_diff", "max"), rel=("rel", "max")).reset_index()
-        rows = []
-        for part in ALL_PARTS:
-            sub = agg[agg["part"] == part]
-            if sub.empty:
-                continue
-            row: dict[str, Any] = {"part": part, "exact": part in EXACT_PARTS}
-            for _, r in sub.iterrows():
-                row[f"abs_{r['joint']}"] = r["max_abs_diff"]
-                row[f"rel_{r['joint']}"] = r["rel"]
-            rows.append(row)
-        return pd.DataFrame(rows)
-
-    def max_exact_rel(self) -> float:
-        """Largest relative difference of the :data:`EXACT_PARTS` (the pass/fail figure)."""
-        t = self.table
-        return float(t.loc[t["part"].isin(EXACT_PARTS), "rel"].max())
-
-    def passed(self, tol: float = DEFAULT_TOLERANCE) -> bool:
-        """Exact parts agree within ``tol`` relative and the URDF was read the same way."""
-        return self.max_exact_rel() <= tol and self.read_damping_agrees and self.read_friction_agrees
-
-    def by_frequency(self) -> pd.DataFrame:
-        """Per frequency and joint: largest relative difference of the exact parts, and the
-        Coulomb difference (max abs [N m] and share of samples touched)."""
-        import pandas as pd
-
-        t = self.table
-        rows = []
-        for w in sorted(t["omega"].unique()):
-            row: dict[str, Any] = {"omega": w}
-            sub = t[(t["omega"] == w) & t["part"].isin(EXACT_PARTS)]
-            for i, n in enumerate(self.joints):
-                row[f"exact_rel_{n}"] = float(sub.loc[sub["joint"] == n, "rel"].max())
-            c = self.coulomb[w]
-            for i, n in enumerate(self.joints):
-                row[f"coulomb_abs_{n}"] = float(c.max_abs_diff[i])
-                row[f"coulomb_share_{n}"] = float(c.fraction[i])
-            rows.append(row)
-        return pd.DataFrame(rows)
-
-    def coulomb_summary(self) -> dict[str, np.ndarray]:
-        """Coulomb figures aggregated over frequencies (max, except ``fraction``: mean)."""
-        cs = list(self.coulomb.values())
-        if not cs:
-            return {}
-        return {
-            "max_abs_diff": np.max([c.max_abs_diff for c in cs], axis=0),
-            "fraction": np.mean([c.fraction for c in cs], axis=0),
-            "outside_band": np.max([c.outside_band for c in cs], axis=0),
-            "model_residual": np.max([c.model_residual for c in cs], axis=0),
-            "lead_time": np.max([c.lead_time for c in cs], axis=0),
-            "band": np.max([c.band for c in cs], axis=0),
-        }
-
-    def to_markdown(self, tol: float = DEFAULT_TOLERANCE) -> str:
-        """A readable report: the per-part table and the Coulomb explanation."""
-        j = self.joints
-        lines = [(f"### {self.name}: MuJoCo `mj_inverse` vs Pinocchio "
-                 f"({'PASS' if self.passed(tol) else 'FAIL'} at {tol:g} relative)"), ""]
-        omegas = sorted(self.table["omega"].unique())
-        lines.append("Paper's swing at omega = " + ", ".join(f"{w:g}" for w in omegas)
-                     + " rad/s; largest difference over all samples and frequencies.")
-        lines.append("")
-        head = "| part | " + " | ".join(f"{n} max abs [N m] | {n} rel" for n in j) + " |"
-        lines += [head, "|" + "---|" * (1 + 2 * len(j))]
-        s = self.summary()
-        for _, r in s.iterrows():
-            cells = []
-            for n in j:
-                cells.append(f"{r[f'abs_{n}']:.3g}")
-                cells.append(f"{r[f'rel_{n}']:.3g}")
-            tag = "" if r["exact"] else " (soft in MuJoCo)"
-            lines.append(f"| {r['part']}{tag} | " + " | ".join(cells) + " |")
-        lines.append("")
-        lines.append("Per frequency (exact parts: largest relative difference of inertial, armature, "
-                     "Coriolis, gravity, viscous and their sum; Coulomb: max |diff| [N m] and share of "
-                     "samples that differ):")
-        lines.append("")
-        bf = self.by_frequency()
-        head = ("| omega [rad/s] | " + " | ".join(f"{n} exact rel" for n in j) + " | "
-                + " | ".join(f"{n} Coulomb [N m] (share)" for n in j) + " |")
-        lines += [head, "|" + "---|" * (1 + 2 * len(j))]
-        for _, r in bf.iterrows():
-            cells = [f"{r[f'exact_rel_{n}']:.2g}" for n in j]
-            cells += [f"{r[f'coulomb_abs_{n}']:.3g} ({100 * r[f'coulomb_share_{n}']:.1f}%)" for n in j]
-            lines.append(f"| {r['omega']:g} | " + " | ".join(cells) + " |")
-        lines.append("")
-        lines.append(f"URDF `<dynamics>` read identically by both engines: damping "
-                     f"{'yes' if self.read_damping_agrees else 'NO'}, friction "
-                     f"{'yes' if self.read_friction_agrees else 'NO'}; bodies coincide to "
-                     f"{self.kinematic_error:.2g} m (same joint order and signs).")
-        for w in self.mujoco_warnings:
-            lines.append(f"MuJoCo compile warning: {w}.")
-        cs = self.coulomb_summary()
-        if cs and np.any(self.tau_c > 0):
-            lines.append("")
-            lines.append("Coulomb: MuJoCo's `frictionloss` is a soft constraint, "
-                         "`clip((qdd + B qd)/R, -tau_c, tau_c)`, not `tau_c sgn(qd)`; it switches "
-                         "about 1/B early and ramps over a velocity band, so the difference "
-                         "(up to 2 tau_c) sits at the samples next to each velocity reversal.")
-            for i, n in enumerate(j):
-                if self.tau_c[i] <= 0:
-                    continue
-                lines.append(
-                    f"- {n}: tau_c = {self.tau_c[i]:.4g} N m; max |diff| {cs['max_abs_diff'][i]:.3g} N m on "
-                    f"{100 * cs['fraction'][i]:.1f}% of samples; outside the switching band "
-                    f"{cs['outside_band'][i]:.2g} N m; lead 1/B = {1e3 * cs['lead_time'][i]:.3g} ms, "
-                    f"ramp half-width R tau_c/B = {cs['band'][i]:.3g} rad/s; MuJoCo vs the soft law "
-                    f"{cs['model_residual'][i]:.2g} N m.")
-        return "\n".join(lines)
-
-
 def compare_samples(leg: LegModel, samples, ml: MujocoLeg | None = None) -> tuple[dict, dict]:
     """MuJoCo and Pinocchio parts at the same joint states (``samples.q, .qd, .qdd``).
 
@@ -607,7 +476,8 @@ def compare_samples(leg: LegModel, samples, ml: MujocoLeg | None = None) -> tupl
 
 
 def compare_swing(leg: LegModel, omegas=DEFAULT_OMEGAS, n: int = 256, *, trajectory=None,
-                  solref=None, solimp=None) -> Comparison:
+                  solref=None, solimp=None, source: str = "urdf", xml: str | None = None,
+                  ml: MujocoLeg | None = None) -> Comparison:
     """Compare the engines part by part along the paper's swing at several frequencies.
 
     Args:
@@ -616,9 +486,12 @@ def compare_swing(leg: LegModel, omegas=DEFAULT_OMEGAS, n: int = 256, *, traject
         n: samples per period.
         trajectory: a trajectory with ``sample(omega, n)`` (default the paper's swing).
         solref, solimp: MuJoCo friction-loss constraint parameters (see :func:`mujoco_leg`).
+        source: ``"urdf"`` or ``"mjcf"`` (see :func:`mujoco_leg`).
+        xml: MJCF text to check instead of exopin's own (``source="mjcf"``).
+        ml: an already built MuJoCo leg (overrides ``source`` and ``xml``).
 
     Returns:
-        a :class:`Comparison`.
+        a :class:`Comparison` (``engine`` ``"mujoco-urdf"`` or ``"mujoco-mjcf"``).
     """
     import pandas as pd
 
@@ -630,7 +503,8 @@ def compare_swing(leg: LegModel, omegas=DEFAULT_OMEGAS, n: int = 256, *, traject
     if not omegas:
         raise ValidationError("omega: give at least one frequency in (0, 10000] rad/s")
     traj = trajectory if trajectory is not None else PaperSwing()
-    ml = mujoco_leg(leg, solref=solref, solimp=solimp)
+    if ml is None:
+        ml = mujoco_leg(leg, solref=solref, solimp=solimp, source=source, xml=xml)
     rows = []
     checks: dict[float, CoulombCheck] = {}
     joints = leg.joint_names
@@ -638,50 +512,17 @@ def compare_swing(leg: LegModel, omegas=DEFAULT_OMEGAS, n: int = 256, *, traject
     for w in omegas:
         s = traj.sample(w, n)
         mjp, pp = compare_samples(leg, s, ml)
-        floor = SCALE_FLOOR * np.max(np.abs(pp["rigid_total"]), axis=0)
-        for part in ALL_PARTS:
-            diff, scale, rel = relative_difference(mjp[part], pp[part], floor=floor)
-            for i, jn in enumerate(joints):
-                rows.append({"model": leg.name, "omega": w, "part": part, "joint": jn,
-                             "max_abs_diff": float(diff[i]), "scale": float(scale[i]),
-                             "rel": float(rel[i])})
+        rows += part_rows(leg.name, w, mjp, pp, joints, ALL_PARTS)
         checks[w] = coulomb_check(mjp, pp["coulomb"], s.qd, s.qdd, tau_c)
     table = pd.DataFrame(rows)
-    agrees_d = bool(np.allclose(ml.read_damping, leg.viscous, rtol=1e-12, atol=0))
-    agrees_f = bool(np.allclose(ml.read_frictionloss, leg.coulomb, rtol=1e-12, atol=0))
-    return Comparison(leg.name, tuple(joints), table, checks, agrees_d, agrees_f,
-                      ml.kinematic_error, np.asarray(tau_c, dtype=float), ml.warnings)
+    return _comparison(leg, ml, table, checks)
 
 
-def reference_urdf_path(name: str = REFERENCE_ROBOT) -> Path:
-    """Path of an example-robot-data URDF (default ``double_pendulum_simple``).
-
-    Raises:
-        ValidationError: if example-robot-data does not know the robot.
-    """
-    try:
-        from example_robot_data.robots_loader import ROBOTS
-    except ImportError:
-        raise ValidationError("validate: the reference robot needs example-robot-data") from None
-    if name not in ROBOTS:
-        raise ValidationError(f"reference: unknown example-robot-data robot {name!r}")
-    loader = ROBOTS[name]
-    path = None
-    try:  # from the loader's class attributes, without building the robot
-        from example_robot_data import getModelPath
-
-        rel = os.path.join(loader.path, loader.urdf_subpath, loader.urdf_filename)
-        path = Path(getModelPath(rel)) / rel
-    except (ImportError, AttributeError, OSError, TypeError, ValueError, RuntimeError):
-        path = None
-    if path is None or not path.is_file():
-        path = Path(loader(verbose=False).df_path)
-    return Path(os.path.realpath(path))
-
-
-def reference_leg(name: str = REFERENCE_ROBOT) -> LegModel:
-    """The example-robot-data reference model through :func:`exopin.leg.model.load_model`."""
-    return load_model(reference_urdf_path(name), name=name)
+def _comparison(leg: LegModel, ml: MujocoLeg, table, checks) -> Comparison:
+    d, f, a = ml.agreement(leg)
+    return Comparison(leg.name, tuple(leg.joint_names), table, checks, d, f, ml.kinematic_error,
+                      np.asarray(leg.coulomb, dtype=float), ml.warnings, engine=f"mujoco-{ml.source}",
+                      read_armature_agrees=a)
 
 
 def validate(source=None, omegas=DEFAULT_OMEGAS, n: int = 256, *, reference: bool = True,
@@ -713,5 +554,14 @@ def validate(source=None, omegas=DEFAULT_OMEGAS, n: int = 256, *, reference: boo
 
 
 def report(comparisons: list[Comparison], tol: float = DEFAULT_TOLERANCE) -> str:
-    """Markdown of several comparisons."""
-    return "\n\n".join(c.to_markdown(tol) for c in comparisons) + "\n"
+    """Markdown of several comparisons (:func:`exopin.crosscheck.report.report`)."""
+    from exopin.crosscheck.report import report as _report
+
+    return _report(comparisons, tol)
+
+
+__all__ = ["ALL_PARTS", "DEFAULT_OMEGAS", "DEFAULT_TOLERANCE", "EXACT_PARTS", "MUJOCO_MISSING",
+           "REFERENCE_ROBOT", "SCALE_FLOOR", "SOURCES", "Comparison", "CoulombCheck", "MujocoLeg",
+           "SoftCoulomb", "compare_samples", "compare_swing", "coulomb_check", "import_mujoco",
+           "mujoco_leg", "mujoco_parts", "pinocchio_parts", "reference_leg", "reference_urdf_path",
+           "relative_difference", "report", "validate", "with_mujoco_compiler"]
