@@ -18,7 +18,7 @@ import warnings
 
 from exopin.exceptions import ExopinError, ExopinWarning
 
-COMMANDS = ("urdf", "variants", "swing", "sweep", "reproduce", "view", "map", "validate",
+COMMANDS = ("urdf", "mjcf", "variants", "swing", "sweep", "reproduce", "view", "map", "validate",
             "freeswing", "select", "identify")
 
 _UNIT_SCALE = {

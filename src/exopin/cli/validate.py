@@ -1,18 +1,27 @@
-"""``exopin validate``: the same URDF in MuJoCo (``mj_inverse``) and in Pinocchio."""
+"""``exopin validate``: the same leg in MuJoCo (MJCF and URDF), Drake and Pinocchio."""
 
 from __future__ import annotations
 
 
 def add_parser(sub, common):
     p = sub.add_parser(
-        "validate", help="cross-check the torques against MuJoCo (needs exopin[validate])",
-        description="Run the leg's URDF through MuJoCo's mj_inverse (armature = Je, damping = b, "
-                    "frictionloss = tau_c) and through Pinocchio along the paper's swing; print the "
-                    "largest torque difference per joint and part (inertial, armature, Coriolis, "
-                    "gravity, viscous must agree to rounding; Coulomb is a soft constraint in MuJoCo "
-                    "and is reported and explained separately). Also runs double_pendulum_simple "
-                    "from example-robot-data. Exit status 1 if the exact parts disagree.")
+        "validate", help="cross-check the torques against MuJoCo and Drake (exopin[validate], exopin[drake])",
+        description="Run the leg through other engines and through Pinocchio along the paper's swing: "
+                    "MuJoCo's mj_inverse on exopin's MJCF and on the URDF with armature = Je, damping = b, "
+                    "frictionloss = tau_c set after loading (--engine mujoco, the default), Drake's "
+                    "inverse dynamics on the URDF with the root welded (--engine drake), or both "
+                    "(--engine all, with a table of the largest relative difference per part and "
+                    "engine). Prints the largest torque difference per joint and part (inertial, "
+                    "armature, Coriolis, gravity, viscous must agree to rounding; Coulomb is a soft "
+                    "constraint in MuJoCo, explained separately, and absent from Drake). With MuJoCo "
+                    "also compares a 5 s free swing simulated in MuJoCo from the MJCF (Coulomb off, "
+                    "RK4) with exopin's. Also runs double_pendulum_simple from example-robot-data. "
+                    "Exit status 1 if a check fails, 2 if an engine is not installed.")
     common.add_design_options(p, urdf_positional=True)
+    p.add_argument("--engine", choices=("mujoco", "drake", "all"), default="mujoco",
+                   help="engines to compare with Pinocchio (mujoco)")
+    p.add_argument("--no-freeswing", action="store_true",
+                   help="skip the free-swing comparison in MuJoCo")
     p.add_argument("--omega", type=common.number("rad/s"), action="append", metavar="W",
                    help="swing frequency [rad/s]; repeat for several "
                         "(default 0.5 1 2 3.5 5 7.5 10)")
@@ -36,40 +45,37 @@ def run(args) -> int:
     import math
     import sys
 
-    import pandas as pd
-
-    from exopin.io import atomic_write, check_output_path, write_table
-    from exopin.crosscheck.mujoco import (
-        DEFAULT_OMEGAS,
-        ValidationError,
-        compare_swing,
-        import_mujoco,
-        reference_leg,
-        report,
-    )
     from exopin.cli import Common
+    from exopin.crosscheck.compare import DEFAULT_OMEGAS
+    from exopin.crosscheck.engines import check_engine, validate_engines
+    from exopin.dynamics.trajectory import check_omega, check_samples
+    from exopin.exceptions import ValidationError
+    from exopin.io import atomic_write, check_output_path, write_table
 
     for path in (args.output, args.report):
         if path is not None:
             check_output_path(path)
     if not (math.isfinite(args.tol) and 0 < args.tol <= 1):
         raise ValidationError(f"tol: must be a finite number in (0, 1], got {args.tol!r}")
-    import_mujoco()
+    omegas = tuple(check_omega(w, param="omega") for w in args.omega) if args.omega else DEFAULT_OMEGAS
+    check_samples(args.samples)
+    try:
+        check_engine(args.engine)
+    except ValidationError as e:  # an engine that is not installed: an environment problem, status 2
+        print(f"exopin validate: error: {e}", file=sys.stderr)
+        return 2
     leg = Common.leg_from_args(args)
-    omegas = tuple(args.omega) if args.omega else DEFAULT_OMEGAS
-    comps = [compare_swing(leg, omegas, args.samples, solref=args.solref, solimp=args.solimp)]
-    if not args.no_reference:
-        comps.append(compare_swing(reference_leg(), omegas, args.samples))
-    text = report(comps, args.tol)
+    result = validate_engines(leg, args.engine, omegas, args.samples, reference=not args.no_reference,
+                              freeswing=not args.no_freeswing, solref=args.solref, solimp=args.solimp,
+                              tol=args.tol)
+    text = result.to_markdown()
     sys.stdout.write(text)
     if args.report is not None:
         atomic_write(args.report, text)
     if args.output is not None:
-        write_table(pd.concat([c.table for c in comps], ignore_index=True), args.output)
-    failed = [c for c in comps if not c.passed(args.tol)]
+        write_table(result.table(), args.output)
+    failed = result.failures()
     if failed:
-        worst = max(failed, key=lambda c: c.max_exact_rel())
-        raise ValidationError(
-            f"MuJoCo and Pinocchio disagree on {', '.join(c.name for c in failed)}: largest relative "
-            f"difference of the exact parts {worst.max_exact_rel():.3g} > tol {args.tol:g}")
+        raise ValidationError(f"the engines disagree with Pinocchio: {'; '.join(failed)} "
+                              f"(tol {args.tol:g} relative, {result.swing_tol:g} rad)")
     return 0

@@ -157,7 +157,7 @@ def freeswing_markdown(fs: SwingComparison, tol: float) -> str:
              f"off, viscous damping on, {fs.duration:g} s. MuJoCo: `{fs.integrator}` integrator, "
              f"timestep {fs.timestep:g} s, `frictionloss` disabled; exopin: "
              f"`simulate` ({fs.method}, rtol {fs.rtol:g}).", "",
-             "| joint | max |q_MuJoCo - q_exopin| [rad] | max |qd diff| [rad/s] | amplitude [rad] |",
+             "| joint | max abs(q_MuJoCo - q_exopin) [rad] | max abs(qd_MuJoCo - qd_exopin) [rad/s] | amplitude [rad] |",
              "|---|---|---|---|"]
     for i, n in enumerate(fs.joints):
         lines.append(f"| {n} | {fs.angle_diff[i]:.2g} | {fs.velocity_diff[i]:.2g} | {fs.amplitude[i]:.3g} |")
