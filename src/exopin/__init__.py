@@ -24,6 +24,7 @@ _PUBLIC = {
     "Actuator": "exopin.leg.design", "LegDesign": "exopin.leg.design", "EXOROBOWALKER": "exopin.leg.design",
     "J_MOTOR": "exopin.leg.design", "FrictionLaw": "exopin.leg.friction", "CSD20": "exopin.leg.friction",
     "render_urdf": "exopin.leg.urdf", "write_urdf": "exopin.leg.urdf", "design_from_urdf": "exopin.leg.urdf",
+    "render_mjcf": "exopin.leg.mjcf", "write_mjcf": "exopin.leg.mjcf",
     "LegModel": "exopin.leg.model", "load_model": "exopin.leg.model", "as_leg": "exopin.leg.model",
     "build_variants": "exopin.leg.variants", "write_variants": "exopin.leg.variants",
     # dynamics
@@ -40,7 +41,8 @@ _PUBLIC = {
     "load_catalog": "exopin.actuators.catalog", "select": "exopin.actuators.selection",
     "identify": "exopin.actuators.identify",
     # cross-checks, viewer, paper
-    "validate": "exopin.crosscheck.mujoco", "LegSwing": "exopin.viewer.scene",
+    "validate": "exopin.crosscheck.mujoco", "validate_engines": "exopin.crosscheck.engines",
+    "drake_plant": "exopin.crosscheck.drake", "LegSwing": "exopin.viewer.scene",
     "write_swing_html": "exopin.viewer.scene", "reproduce": "exopin.paper.reproduce",
 }
 

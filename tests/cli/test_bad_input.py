@@ -79,6 +79,7 @@ class Command:
 
 COMMANDS: dict[str, Command] = {
     "urdf": Command(number="--thigh", output=("file", "leg.urdf")),
+    "mjcf": Command(number="--thigh", output=("file", "leg.xml")),
     "variants": Command(base=("--ratio", "50,80", "-q"), number="--ratio", output=("dir", "variants"),
                         required=(("-o",),), name=None),
     "swing": Command(base=("--omega", "4"), number="--omega", urdf="positional", output=("file", "swing.csv"),
