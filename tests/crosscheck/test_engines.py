@@ -116,7 +116,7 @@ def test_cli_validate_engine_all(tmp_path, capsys):
                "--report", str(tmp_path / "r.md")])
     assert rc == 0
     text = capsys.readouterr().out
-    assert "Agreement with Pinocchio" in text and "Drake (URDF)" in text and "double_pendulum_simple" in text
+    assert "agreement with Pinocchio" in text and "Drake (URDF)" in text and "double_pendulum_simple" in text
     df = pd.read_csv(out)
     assert set(df["engine"]) == {"mujoco-mjcf", "mujoco-urdf", "drake"}
     assert (tmp_path / "r.md").read_text() == text

@@ -97,9 +97,9 @@ def comparison_markdown(c: Comparison, tol: float = DEFAULT_TOLERANCE) -> str:
     return "\n".join(lines)
 
 
-def agreement_table(comparisons: list[Comparison]) -> pd.DataFrame:
+def agreement_table(comparisons: list[Comparison], name: str | None = None) -> pd.DataFrame:
     """Largest relative difference per part (rows) and engine (columns), over joints,
-    frequencies and the comparisons of each engine.
+    frequencies and the comparisons of each engine (of the model ``name`` only, if given).
 
     The Coulomb row of MuJoCo holds the largest absolute difference relative to
     ``tau_c`` (the soft constraint: up to 2 near reversals, explained in the report);
@@ -107,6 +107,8 @@ def agreement_table(comparisons: list[Comparison]) -> pd.DataFrame:
     """
     import pandas as pd
 
+    if name is not None:
+        comparisons = [c for c in comparisons if c.name == name]
     engines = [e for e in ENGINES if any(c.engine == e for c in comparisons)]
     data: dict[str, list[float]] = {}
     for e in engines:
@@ -129,9 +131,9 @@ def agreement_table(comparisons: list[Comparison]) -> pd.DataFrame:
     return pd.DataFrame(data, index=list(ALL_PARTS)).rename_axis("part")
 
 
-def agreement_markdown(comparisons: list[Comparison]) -> str:
+def agreement_markdown(comparisons: list[Comparison], name: str | None = None) -> str:
     """The three-engine table as markdown (one row per part)."""
-    t = agreement_table(comparisons)
+    t = agreement_table(comparisons, name)
     cols = list(t.columns)
     lines = ["| part | " + " | ".join(cols) + " |", "|" + "---|" * (1 + len(cols))]
     for part, r in t.iterrows():
@@ -140,10 +142,10 @@ def agreement_markdown(comparisons: list[Comparison]) -> str:
             v = r[col]
             if part == "coulomb":
                 cells.append("not modelled" if col.startswith("Drake") else
-                             "n/a" if not np.isfinite(v) else f"{v:.2g} tau_c (soft, near reversals)")
+                             "none in the model" if not np.isfinite(v) else f"{v:.2g} tau_c (soft, near reversals)")
             else:
                 cells.append("n/a" if not np.isfinite(v) else f"{v:.1e}")
-        label = {"rigid_total": "sum without Coulomb", "total": "total"}.get(part, part)
+        label = {"rigid_total": "sum without Coulomb", "total": "total (with Coulomb)"}.get(part, part)
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -170,9 +172,11 @@ def report(comparisons: list[Comparison], tol: float = DEFAULT_TOLERANCE,
     comparison, then the free swings."""
     parts = []
     if len({c.engine for c in comparisons}) > 1:
-        parts.append("## Agreement with Pinocchio: largest relative difference per part and engine\n\n"
-                     + agreement_markdown(comparisons)
-                     + ("\n\n" + DRAKE_COULOMB if any(c.engine == "drake" for c in comparisons) else ""))
+        for name in dict.fromkeys(c.name for c in comparisons):
+            parts.append(f"## {name}: agreement with Pinocchio, largest relative difference per part "
+                         "and engine\n\n" + agreement_markdown(comparisons, name))
+        if any(c.engine == "drake" for c in comparisons):
+            parts.append(DRAKE_COULOMB)
     parts += [c.to_markdown(tol) for c in comparisons]
     parts += [freeswing_markdown(f, swing_tol) for f in freeswings]
     return "\n\n".join(parts) + "\n"
