@@ -189,3 +189,27 @@ def test_vary_knee_position_on_the_child_in_the_device(tmp_path, capsys):
     assert sorted(set(v["value"])) == [0.0, 0.5, 1.0] and set(v["joint"]) == {"hip", "knee", "ankle"}
     md = (out / "report.md").read_text()
     assert "adult table" in md and "in-air: device + the child" in md
+
+
+def test_view_plays_a_gait_cycle(tmp_path, capsys):
+    page = tmp_path / "gait.html"
+    code, _, err = run(capsys, "view", "--gait", "free", "--subject-stature", "1.15", "--samples", "32",
+                       "-o", str(page))
+    assert code == 0, err
+    assert page.stat().st_size > 10_000 and b"<html" in page.read_bytes()[:2000].lower()
+    code, _, err = run(capsys, "view", "--gait", "free", "--subject-stature", "1.15", "--omega", "4",
+                       "-o", str(tmp_path / "x.html"))
+    assert code == 1 and "either" in err and not (tmp_path / "x.html").exists()
+
+
+def test_gait_samples_drive_the_viewer_swing():
+    from exopin.gait import normative_trajectory
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.leg.model import load_model
+    from exopin.viewer.scene import LegSwing
+
+    tr = normative_trajectory("fast", stature=1.3, joints=("hip", "knee"))
+    s = tr.sample(n=40)
+    sw = LegSwing.compute(load_model(EXOROBOWALKER), s)
+    t, q, _ = sw.keys()
+    assert t[-1] == pytest.approx(tr.period.period) and np.allclose(q[-1], q[0])

@@ -22,6 +22,12 @@ def add_parser(sub, common):
     p.add_argument("--label", metavar="TEXT", action="append", default=[],
                    help="label of each design in order (default: the design names); repeat per design")
     common.add_swing_options(p)
+    gg = p.add_argument_group("gait (instead of the swing: a child's stride, Schwartz 2008)")
+    gg.add_argument("--gait", metavar="SPEED", help="play the normative stride of a speed class (very_slow ... "
+                                                    "very_fast) or a speed in m/s; needs --subject-stature")
+    if "--subject-stature" not in p._option_string_actions:
+        gg.add_argument("--subject-stature", type=common.number("m"), help="child's stature [m] (Hof scaling)")
+    gg.add_argument("--stride-time", type=common.number("s"), help="stride period [s] (instead of Hof scaling)")
     g = p.add_argument_group("display")
     g.add_argument("--torque", choices=("total", "ideal"), default="total",
                    help="torque that colours the actuators: eq. 3 (total) or the ideal reference")
@@ -64,9 +70,22 @@ def _check_options(args) -> None:
         raise DesignError(f"label: {len(args.label)} labels for {1 + len(args.compare)} designs")
 
 
-def _samples(args):
+def _samples(args, leg=None):
     from exopin.cli import Common
 
+    if getattr(args, "gait", None):
+        from exopin.exceptions import TrajectoryError
+        from exopin.gait.study import parse_speeds
+        from exopin.gait.trajectory import normative_trajectory
+
+        if args.omega is not None or args.trajectory:
+            raise TrajectoryError("gait: give either --gait or --omega / --trajectory, not both")
+        (speed,) = parse_speeds(args.gait)[:1]
+        names = tuple(leg.joint_names) if leg is not None else ()
+        joints = ("hip", "knee", "ankle") if ("ankle" in names or (leg is not None and leg.nv == 3)) else ("hip", "knee")
+        traj = normative_trajectory(speed, joints=joints, stature=getattr(args, "subject_stature", None),
+                                    stride_time=args.stride_time)
+        return traj.sample(n=args.samples, derivative=args.derivative)
     return Common.samples_from_args(args)
 
 
@@ -78,7 +97,7 @@ def swings_from_args(args):
     from exopin.cli import Common
 
     legs = [Common.leg_from_args(args)] + [as_leg(path) for path in args.compare]
-    samples = _samples(args)
+    samples = _samples(args, legs[0])
     return [LegSwing.compute(leg, samples, torque=args.torque, label=args.label[i] if i < len(args.label) else None)
             for i, leg in enumerate(legs)]
 
