@@ -221,7 +221,7 @@ class GaitStudy:
         """Write every output into ``outdir`` (created if missing); returns the file names."""
         from exopin.gait.figures import png
         from exopin.io import atomic_write, check_output_dir, table_bytes
-        from exopin.paper.report import to_html, to_markdown
+        from exopin.paper import report
 
         out = check_output_dir(outdir)
         files: dict[str, bytes] = {"gait.csv": table_bytes(self.frame()), "summary.csv": table_bytes(self.summary())}
@@ -231,8 +231,8 @@ class GaitStudy:
             files["vary.csv"] = table_bytes(self.vary)
         title = "exopin gait: torques along a child's gait cycle"
         blocks = self.blocks()
-        files["report.md"] = to_markdown(title, blocks).encode()
-        files["report.html"] = to_html(title, blocks).encode()
+        files["report.md"] = report.to_markdown(title, blocks).encode()
+        files["report.html"] = report.to_html(title, blocks).encode()
         for name, data in files.items():
             atomic_write(out / name, data)
         return list(files)
