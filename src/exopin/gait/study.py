@@ -162,6 +162,15 @@ class GaitStudy:
                              "rms_deg": f.rms_deg, "max_deg": f.max_deg})
         return pd.DataFrame(rows)
 
+    def joint_table(self) -> pd.DataFrame:
+        """The device's joints: gear ratio, reflected inertia and friction of the exoskeleton model."""
+        from exopin.leg.model import as_leg
+
+        leg = as_leg(self.legs.exo)
+        names = leg.joint_names if len(leg.joint_names) == leg.nv else tuple(f"joint{i + 1}" for i in range(leg.nv))
+        return pd.DataFrame({"joint": list(names), "N": leg.ratio, "Je [kg m^2]": leg.armature,
+                             "tau_c [N m]": leg.coulomb, "b [N m s/rad]": leg.viscous})
+
     def derivative_table(self) -> pd.DataFrame:
         """What the derivative rule does to the peaks (first stride)."""
         tr = self.results[0].trajectory
@@ -194,6 +203,7 @@ class GaitStudy:
         b = [Block("text", f"Design {self.legs.name}; child: {who or 'not given'}; "
                            f"strides: {', '.join(r.speed for r in self.results)}; assist = {self.assist:g}."),
              Block("heading", "Assumptions"), Block("list", self.assumptions()),
+             Block("heading", "The device's joints"), Block("table", self.joint_table()),
              Block("heading", "Summary (one row per stride x joint x kind; SI units)"),
              Block("table", self.summary())]
         pdist = self.per_distance()
