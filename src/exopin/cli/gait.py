@@ -89,7 +89,7 @@ def legs_nv(legs) -> int:
     return as_leg(legs.exo).nv
 
 
-EXO_PARAMS = ("knee_position", "ankle_position", "thigh_bar", "shank_bar")
+EXO_PARAMS = ("knee_position", "ankle_position", "thigh_bar", "shank_bar", "ankle_ratio")
 """Design parameters of the human + exoskeleton leg (exopin.leg.exo) that --vary accepts besides the paper's."""
 
 
@@ -108,6 +108,9 @@ def add_exo_options(p) -> None:
     if "--ankle-joint" not in have:
         g.add_argument("--ankle-joint", choices=("actuated", "passive", "none"), default="actuated",
                        help="the device's ankle: actuated (default), passive (free) or none (locked, 2 joints)")
+    if "--ankle-ratio" not in have:
+        g.add_argument("--ankle-ratio", type=number(), help="gear ratio of the device's ankle actuator (the design's, "
+                                                           "160; --ratio sets hip and knee only)")
     if "--knee-position" not in have:
         g.add_argument("--knee-position", type=number(), help="knee actuator along the thigh from the hip, 0...1 (1)")
     if "--ankle-position" not in have:
@@ -169,12 +172,20 @@ def legs_builder(args):
     ankle = getattr(args, "ankle_joint", None) or "actuated"
 
     def make(param, value):
+        from dataclasses import replace
+
         check(param)
         leg, kw = base, dict(exo_kw)
         if param in EXO_PARAMS:
             kw[param] = value
         elif param is not None:
             leg = apply_params(base, {param: value})
+        n_ankle = kw.pop("ankle_ratio", None)
+        if n_ankle is not None:
+            from exopin.checks import check_number
+
+            n_ankle = check_number(n_ankle, param="ankle_ratio", unit="", low=0.0, high=10000.0, error=DesignError)
+            leg = replace(leg, ankle=replace(leg.ankle, ratio=n_ankle, je=None))
         d = ExoDesign(leg=leg, subject=subject, body="both", ankle_joint=ankle, **kw)
         notes = [n for n in (d.note,) if n]
         notes.append(f"the device on the child: joints {', '.join(d.joint_names)} (ankle {ankle}); thigh "
