@@ -42,6 +42,7 @@ _PUBLIC = {
     # cross-checks, viewer, paper
     "validate": "exopin.crosscheck.mujoco", "LegSwing": "exopin.viewer.scene",
     "write_swing_html": "exopin.viewer.scene", "reproduce": "exopin.paper.reproduce",
+    "explore": "exopin.explorer.page",
 }
 
 __all__ = sorted(_PUBLIC) + ["__version__"]

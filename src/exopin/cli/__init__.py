@@ -19,7 +19,7 @@ import warnings
 from exopin.exceptions import ExopinError, ExopinWarning
 
 COMMANDS = ("urdf", "variants", "swing", "sweep", "reproduce", "view", "map", "validate",
-            "freeswing", "select", "identify")
+            "freeswing", "select", "identify", "explore")
 
 _UNIT_SCALE = {
     "m": {"m": 1.0, "cm": 0.01, "mm": 0.001},

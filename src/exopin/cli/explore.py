@@ -1,0 +1,28 @@
+"""``exopin explore``: the design explorer, one self-contained HTML page (sliders, exact curves, offline)."""
+
+from __future__ import annotations
+
+
+def add_parser(sub, common):
+    p = sub.add_parser("explore", help="write the design explorer: an offline HTML page with sliders",
+                       description="Write one self-contained HTML page whose sliders (knee and ankle masses, "
+                                   "gear ratios, Je, friction, frequency band, link lengths) recompute the exact "
+                                   "torque and power curves of the swing in the browser, from a regressor basis "
+                                   "computed here by Pinocchio. Opens from file://, no network.")
+    common.add_output(p, required=True, help="HTML page to write")
+    p.add_argument("--lengths", type=common.number("m"), nargs="+", metavar="L",
+                   help="thigh and shank lengths the page offers (default 0.30 0.35 0.40 0.42 0.45 0.50 0.55 m)")
+    p.add_argument("--samples", type=common.number(integer=True), default=None,
+                   help="samples per period (default: sweep's, 256)")
+    return p
+
+
+def run(args) -> int:
+    from exopin.dynamics.trajectory import DEFAULT_SAMPLES
+    from exopin.explorer.basis import LENGTHS
+    from exopin.explorer.page import write_explorer
+
+    path = write_explorer(args.output, lengths=tuple(args.lengths) if args.lengths else LENGTHS,
+                          samples=DEFAULT_SAMPLES if args.samples is None else args.samples)
+    print(f"wrote {path} ({path.stat().st_size / 1e6:.2f} MB)")
+    return 0

@@ -1,0 +1,152 @@
+"""The explorer page: one self-contained HTML file (data, script and style inlined).
+
+The page carries the unit-mass torque bases of :mod:`exopin.explorer.basis` as
+base64 little-endian float64 (exact to the bit) and the constants of eqs. 1-2;
+its script evaluates every metric for the slider values and draws SVG. Nothing
+is loaded from anywhere (a Content-Security-Policy forbids it), so the file
+works from ``file://`` and offline. The same arguments give the same bytes.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import os
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from exopin.analysis.metrics import METRICS
+from exopin.dynamics.trajectory import DEFAULT_SAMPLES
+from exopin.explorer.basis import DEFAULT_PARAMS, LENGTHS, ExplorerBasis, explorer_basis, law_record
+from exopin.leg.design import MAX_INERTIA, MAX_MASS, MAX_RATIO
+from exopin.analysis.sweep import DEFAULT_OMEGA
+
+CONTROLS = {
+    "m_knee": {"name": "m_knee", "label": "knee actuator mass m<sub>1</sub>", "unit": "kg", "min": 0.1, "max": 5.0,
+               "step": 0.01},
+    "m_ankle": {"name": "m_ankle", "label": "ankle actuator mass m<sub>2</sub>", "unit": "kg", "min": 0.1,
+                "max": 5.0, "step": 0.01},
+    "ratio_hip": {"name": "ratio_hip", "label": "hip gear ratio N<sub>1</sub>", "unit": "", "min": 30.0,
+                  "max": 200.0, "step": 1.0},
+    "ratio_knee": {"name": "ratio_knee", "label": "knee gear ratio N<sub>2</sub>", "unit": "", "min": 30.0,
+                   "max": 200.0, "step": 1.0},
+    "je_hip": {"name": "je_hip", "label": "hip J<sub>e1</sub>", "unit": "kg m\u00b2", "min": 0.0, "max": 3.0,
+               "step": 0.001},
+    "je_knee": {"name": "je_knee", "label": "knee J<sub>e2</sub>", "unit": "kg m\u00b2", "min": 0.0, "max": 3.0,
+                "step": 0.001},
+    "omega_min": {"name": "omega_min", "label": "band from \u03c9", "unit": "rad/s", "min": 0.1, "max": 10.0,
+                  "step": 0.1},
+    "omega_max": {"name": "omega_max", "label": "band to \u03c9", "unit": "rad/s", "min": 0.1, "max": 10.0,
+                  "step": 0.1},
+    "omega_points": {"name": "omega_points", "label": "frequencies in the band", "unit": "", "min": 2,
+                     "max": 1000, "step": 1, "integer": True},
+}
+"""The page's sliders: ranges of the paper's study (ratios 30...200 as eq. 2's fit)."""
+
+MARKER_GRID = {"lo": 0.1, "hi": 10.0, "n": 400}
+"""The log grid of :func:`~exopin.analysis.sweep.frequency_markers` (w_hat), refined in the page."""
+
+
+def _asset(name: str) -> str:
+    return resources.files("exopin.explorer").joinpath("assets", name).read_text(encoding="utf-8")
+
+
+def _b64(a: np.ndarray) -> str:
+    return base64.b64encode(np.ascontiguousarray(a, dtype="<f8").tobytes()).decode("ascii")
+
+
+def page_data(eb: ExplorerBasis) -> dict:
+    """The JSON record the page's script reads."""
+    return {
+        "joints": ["hip", "knee"], "samples": eb.samples, "lengths": list(eb.lengths),
+        "s1": _b64(eb.s1), "s2": _b64(eb.s2), "a": _b64(eb.a), "g": _b64(eb.g),
+        "law": law_record(), "metrics": list(METRICS), "standard": dict(DEFAULT_PARAMS),
+        "omega": [DEFAULT_OMEGA[0], DEFAULT_OMEGA[1], DEFAULT_OMEGA[2]], "controls": CONTROLS,
+        "control_order": list(CONTROLS),
+        "marker_grid": MARKER_GRID,
+        "limits": {"max_mass": MAX_MASS, "max_ratio": MAX_RATIO, "max_inertia": MAX_INERTIA},
+    }
+
+
+CSP = ("default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data:; "
+       "connect-src 'none'; form-action 'none'")
+
+BODY = """<header>
+<h1>exopin design explorer</h1>
+<p>Torque and power of the paper's two-link leg along its swing (&theta;<sub>1</sub> = 20&deg; sin(&omega;t + 180&deg;),
+&theta;<sub>2</sub> = 32.5&deg; (1 &minus; cos &omega;t)), exact for any masses, gear ratios, J<sub>e</sub> and friction:
+the page multiplies a regressor basis computed once by Pinocchio (exopin {version}, {samples} samples per period).
+J<sub>e</sub> follows eq. 1 from N unless set directly; friction follows eq. 2 at each N.</p>
+</header>
+<main>
+<div id="side">
+<div class="lengths"><label>thigh l<sub>1</sub> <select id="thigh"></select></label>
+<label>shank l<sub>2</sub> <select id="shank"></select></label></div>
+<div class="note">Link lengths are discrete ({lengths} m): a length changes the kinematics, so each
+thigh &times; shank pair carries its own Pinocchio basis. Masses, J<sub>e</sub> and friction enter linearly and
+take any value.</div>
+<div id="controls"></div>
+<label><input type="checkbox" id="friction"> friction (eq. 2) at hip and knee</label>
+<div><button id="pin" type="button">pin as reference</button><button id="unpin" type="button">standard reference</button>
+<button id="reset" type="button">reset design</button></div>
+<div class="note">Reference (dashed grey): <span id="reference-label"></span></div>
+<div id="message" role="alert" aria-live="polite"></div>
+<div class="note">Typed or slid values outside a slider's range are clamped; text and NaN are refused.
+Magnitude torque (eq. 18) is against the standard ExoRoboWalker's ideal pendulum, as in the paper's figures;
+&#373; marks the frequency where the ideal pendulum's torque amplitude is smallest. Status: <span id="status">loading</span></div>
+</div>
+<div>
+<div class="legend"><span class="cur">&mdash; design</span><span class="ref">- - reference</span></div>
+<div id="plots"></div>
+<div id="readout"></div>
+</div>
+</main>"""
+
+
+def explorer_html(basis: ExplorerBasis | None = None, *, lengths=LENGTHS, samples: int = DEFAULT_SAMPLES) -> str:
+    """The explorer page as a string (computes the basis unless given)."""
+    from exopin import __version__
+
+    eb = explorer_basis(lengths, samples=samples) if basis is None else basis
+    data = json.dumps(page_data(eb), sort_keys=True, separators=(",", ":"), allow_nan=False)
+    body = BODY.format(version=html.escape(__version__), samples=eb.samples,
+                       lengths=", ".join(f"{x:.2f}" for x in eb.lengths))
+    return ("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+            f"<meta http-equiv=\"Content-Security-Policy\" content=\"{CSP}\">\n"
+            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+            "<title>exopin design explorer</title>\n"
+            f"<style>\n{_asset('explorer.css')}</style>\n</head>\n<body>\n{body}\n"
+            f"<script type=\"application/json\" id=\"exopin-data\">{data}</script>\n"
+            f"<script>\n{_asset('explorer.js')}</script>\n</body>\n</html>\n")
+
+
+def write_explorer(path: str | os.PathLike[str], *, lengths=LENGTHS, samples: int = DEFAULT_SAMPLES) -> Path:
+    """Write the explorer page to ``path`` (atomically). Returns the path."""
+    from exopin.io import atomic_write, check_output_path
+
+    check_output_path(path)
+    return atomic_write(path, explorer_html(lengths=lengths, samples=samples))
+
+
+def explore(output: str | os.PathLike[str] | None = None, *, lengths=LENGTHS, samples: int = DEFAULT_SAMPLES,
+            height: int = 980):
+    """The design explorer: shown inline in Jupyter, or written to ``output``.
+
+    Args:
+        output: an HTML file to write; None returns an IPython object showing the
+            page in an ``<iframe srcdoc>`` (no server).
+        lengths: thigh and shank lengths [m] the page offers (each pair a basis).
+        samples: samples per period.
+        height: frame height [px] in the notebook.
+
+    Returns:
+        The written path, or the IPython HTML object.
+    """
+    if output is not None:
+        return write_explorer(output, lengths=lengths, samples=samples)
+    from exopin.viewer.scene import notebook_frame
+
+    return notebook_frame(explorer_html(lengths=lengths, samples=samples), height=height)
