@@ -248,6 +248,10 @@
       sync(key);
       return {ok: false, message: msg};
     }
+    if (x === value(key) && !msg) {  // nothing changed (e.g. the box's own echo): keep any message
+      sync(key);
+      return {ok: true, value: x, message: ""};
+    }
     store(key, x);
     sync(key);
     say(msg);
@@ -453,9 +457,6 @@
     ORDER.forEach(function (key) {
       $("slider-" + key).addEventListener("input", safely(function () { accept(key, $("slider-" + key).value); }));
       $("box-" + key).addEventListener("change", safely(function () { accept(key, $("box-" + key).value); }));
-      $("box-" + key).addEventListener("keydown", safely(function (ev) {
-        if (ev.key === "Enter") accept(key, $("box-" + key).value);
-      }));
     });
     ["hip", "knee"].forEach(function (role) {
       $("direct-je_" + role).addEventListener("change", safely(function () {

@@ -1,0 +1,224 @@
+"""The explorer page in headless Chromium (selenium), opened from file:// with the network cut.
+
+The browser is set up as in tests/viewer/test_viz.py; in addition every host name
+resolves to nothing (``--host-resolver-rules``), and a script injected before the
+page runs records uncaught errors and rejected promises.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from exopin.analysis.metrics import METRICS
+from exopin.analysis.sweep import evaluate, frequency_markers
+from exopin.explorer import LENGTHS, explorer_basis, write_explorer
+from exopin.explorer.basis import DEFAULT_PARAMS, params_design
+from exopin.leg.design import EXOROBOWALKER
+
+from test_explorer import close, random_params
+
+pytestmark = pytest.mark.slow
+
+REPO = Path(__file__).resolve().parents[2]
+CHROMIUM = "/usr/bin/chromium"
+CHROMEDRIVER = "/usr/bin/chromedriver"
+CHROMIUM_FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                  "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE localhost", "--window-size=1200,900")
+ERROR_PROBE = ("window.__errors = [];"
+               "window.addEventListener('error', function (e) { window.__errors.push(String(e.message)); });"
+               "window.addEventListener('unhandledrejection', function (e) { window.__errors.push(String(e.reason)); });")
+
+
+def _have_chromium() -> bool:
+    return shutil.which(CHROMIUM) is not None and shutil.which(CHROMEDRIVER) is not None
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """Headless Chromium through chromedriver (installed by tools/install_chromium.sh if missing)."""
+    if not _have_chromium() and os.geteuid() == 0:
+        subprocess.run(["bash", str(REPO / "tools" / "install_chromium.sh")], capture_output=True, timeout=900)
+    if not _have_chromium():
+        pytest.skip("chromium/chromedriver cannot be installed here (run tools/install_chromium.sh)")
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    profile = tempfile.mkdtemp(prefix="exopin-chromium-")
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = CHROMIUM
+    for flag in (*CHROMIUM_FLAGS, f"--user-data-dir={profile}"):
+        opts.add_argument(flag)
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
+    driver.execute_cdp_cmd("Page.addScriptToEvaluateOnNewDocument", {"source": ERROR_PROBE})
+    try:
+        yield driver
+    finally:
+        driver.quit()
+        shutil.rmtree(profile, ignore_errors=True)
+
+
+@pytest.fixture(scope="module")
+def page_url(tmp_path_factory):
+    path = tmp_path_factory.mktemp("explorer") / "explorer.html"
+    write_explorer(path)
+    return path.resolve().as_uri()
+
+
+def _wait_for(driver, script: str, timeout: float = 15.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = driver.execute_script(script)
+        if value:
+            return value
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for: {script}")
+
+
+@pytest.fixture
+def page(browser, page_url):
+    """The page freshly loaded; after the test: no uncaught error, no console error, nothing fetched."""
+    browser.get_log("browser")  # drop what came before
+    browser.get(page_url)
+    _wait_for(browser, "return document.getElementById('status').textContent === 'ready'")
+    yield browser
+    errors = browser.execute_script("return window.__errors")
+    console = [e["message"] for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+    fetched = browser.execute_script("return performance.getEntriesByType('resource').map(e => e.name)")
+    assert errors == [] and console == [] and fetched == [], (errors, console, fetched)
+
+
+def _path(driver, metric: str, joint: str, series: str = "cur") -> str:
+    return driver.execute_script(f"return document.querySelector('#plot-{metric}-{joint} path.curve.{series}')"
+                                 ".getAttribute('d')")
+
+
+def _message(driver) -> str:
+    from selenium.webdriver.common.by import By
+
+    el = driver.find_element(By.ID, "message")
+    assert el.is_displayed()
+    return el.text
+
+
+def test_loads_offline(page):
+    assert page.title == "exopin design explorer"
+    assert page.current_url.startswith("file://")
+    # nothing the browser could load: no src/href anywhere
+    refs = page.execute_script("return Array.from(document.querySelectorAll('[src],[href]'))"
+                               ".map(e => e.getAttribute('src') || e.getAttribute('href'))")
+    assert refs == []
+    for metric in ("magnitude_db", "torque_rms", "power_rms"):
+        for joint in ("hip", "knee"):
+            d = _path(page, metric, joint)
+            assert d.startswith("M") and d.count("L") == 199  # 200 frequencies, all finite
+            assert _path(page, metric, joint, "ref").startswith("M")
+    assert "nowhere in the band" in page.find_element("id", "readout").text  # the design is the reference
+
+
+def test_slider_moves_curves(page):
+    from selenium.webdriver.common.keys import Keys
+
+    before = {(m, j): _path(page, m, j) for m in ("torque_rms", "power_rms") for j in ("hip", "knee")}
+    curves0 = page.execute_script("return exopinExplorer.curves()")
+    slider = page.find_element("id", "slider-m_ankle")
+    slider.click()
+    for _ in range(40):
+        slider.send_keys(Keys.ARROW_RIGHT)
+    state = page.execute_script("return exopinExplorer.state()")
+    assert state["m_ankle"] > 1.5
+    assert float(page.find_element("id", "box-m_ankle").get_attribute("value")) == pytest.approx(state["m_ankle"])
+    curves1 = page.execute_script("return exopinExplorer.curves()")
+    for key, d in before.items():
+        assert _path(page, *key) != d
+    # the curves are the API's metrics of the new state; the reference stays
+    now = page.execute_script("var s = exopinExplorer.state(); s.omega = exopinExplorer.curves().omega;"
+                              "return exopinExplorer.metrics(s)")
+    assert now["knee"]["power_rms"] == curves1["design"]["knee"]["power_rms"]
+    assert curves1["design"]["knee"]["power_rms"] != curves0["design"]["knee"]["power_rms"]
+    assert curves1["reference"] == curves0["reference"]
+    # a heavier ankle actuator loads the knee more at low frequency (gravity)
+    assert curves1["design"]["knee"]["torque_rms"][0] > curves0["design"]["knee"]["torque_rms"][0]
+    # pinning makes the reference the design
+    page.find_element("id", "pin").click()
+    pinned = page.execute_script("return exopinExplorer.curves()")
+    assert pinned["reference"] == pinned["design"]
+    assert _path(page, "power_rms", "knee", "ref") != before[("power_rms", "knee")]
+
+
+def test_metrics_equal_sweep(page):
+    rng = np.random.default_rng(2018)
+    for _ in range(20):
+        p = random_params(rng)
+        w = np.sort(rng.uniform(0.1, 10.0, 25))
+        got = page.execute_script("return exopinExplorer.metrics(arguments[0])", {**p, "omega": w.tolist()})
+        assert "error" not in got, got
+        assert set(got) == {"hip", "knee"} and all(set(got[j]) == set(METRICS) for j in got)
+        res = evaluate(params_design(p), w, db_reference=EXOROBOWALKER, progress=False)
+        close(got, res, rtol=1e-9)
+
+
+def test_markers_equal_python(page):
+    rng = np.random.default_rng(7)
+    for p in [DEFAULT_PARAMS] + [random_params(rng) for _ in range(3)]:
+        got = page.execute_script("return exopinExplorer.markers(arguments[0])", p)
+        np.testing.assert_allclose(got, frequency_markers(params_design(p)), rtol=1e-6)
+
+
+def test_lengths_are_the_basis(page):
+    assert page.execute_script("return exopinExplorer.lengths") == list(explorer_basis().lengths) == sorted(LENGTHS)
+    from selenium.webdriver.support.ui import Select
+
+    d0 = _path(page, "torque_rms", "hip")
+    Select(page.find_element("id", "thigh")).select_by_value("0.55")
+    assert page.execute_script("return exopinExplorer.state().thigh") == 0.55
+    assert _path(page, "torque_rms", "hip") != d0
+
+
+def test_bad_values_clamped_or_refused(page):
+    from selenium.webdriver.common.keys import Keys
+
+    box = page.find_element("id", "box-m_knee")
+    d0 = _path(page, "torque_rms", "hip")
+    def type_in(text: str) -> None:
+        box.send_keys(Keys.CONTROL, "a")
+        box.send_keys(Keys.BACKSPACE)
+        box.send_keys(text + Keys.ENTER)
+
+    for text in ("NaN", "abc", "", "1e400", "-Infinity"):
+        type_in(text)
+        msg = _message(page)
+        assert "m_knee" in msg and "not a finite number" in msg and "kept 1" in msg
+        assert page.execute_script("return exopinExplorer.state().m_knee") == 1.0
+        assert box.get_attribute("value") == "1"  # the box shows the kept value again
+    assert _path(page, "torque_rms", "hip") == d0
+    type_in("99")
+    assert "clamped to 5" in _message(page)
+    assert page.execute_script("return exopinExplorer.state().m_knee") == 5.0
+    assert _path(page, "torque_rms", "hip") != d0
+    # through the API (a slider pushed past its end) and through the slider element itself
+    r = page.execute_script("return exopinExplorer.set('ratio_hip', 1e6)")
+    assert r["ok"] and r["value"] == 200 and "clamped to 200" in _message(page)
+    r = page.execute_script("return exopinExplorer.set('ratio_knee', -5)")
+    assert r["value"] == 30 and "clamped to 30" in _message(page)
+    page.execute_script("var s = document.getElementById('slider-m_ankle'); s.value = '1e9';"
+                        "s.dispatchEvent(new Event('input'))")
+    assert page.execute_script("return exopinExplorer.state().m_ankle") == 5.0
+    r = page.execute_script("return exopinExplorer.set('omega_min', 20)")  # clamped to 10 = omega_max: refused
+    assert not r["ok"] and "omega_min must be below omega_max" in _message(page)
+    r = page.execute_script("return exopinExplorer.set('omega_points', 'NaN')")
+    assert not r["ok"] and "omega_points" in _message(page)
+    # the API refuses bad designs with a message instead of throwing
+    for bad in ({**DEFAULT_PARAMS, "thigh": 0.43, "omega": [1.0]}, {**DEFAULT_PARAMS, "omega": [0.0]},
+                {**DEFAULT_PARAMS, "ratio_hip": 10, "omega": [1.0]}, {**DEFAULT_PARAMS, "omega": "fast"}, None):
+        got = page.execute_script("return exopinExplorer.metrics(arguments[0])", bad)
+        assert set(got) == {"error"} and got["error"], got
