@@ -222,3 +222,20 @@ def test_bad_values_clamped_or_refused(page):
                 {**DEFAULT_PARAMS, "ratio_hip": 10, "omega": [1.0]}, {**DEFAULT_PARAMS, "omega": "fast"}, None):
         got = page.execute_script("return exopinExplorer.metrics(arguments[0])", bad)
         assert set(got) == {"error"} and got["error"], got
+
+
+def test_design_in_the_address(browser, page_url):
+    """A shared link: the hash sets the design, each value checked like a typed one."""
+    browser.get("about:blank")  # else only the hash changes and the page is not loaded again
+    browser.get(page_url + "#m_knee=2&ratio_knee=50&je_hip=1.25&friction=0&thigh=0.35&m_ankle=NaN&shank=0.44")
+    _wait_for(browser, "return document.getElementById('status').textContent === 'ready'")
+    s = browser.execute_script("return exopinExplorer.state()")
+    assert (s["m_knee"], s["ratio_knee"], s["je_hip"], s["je_knee"], s["friction"], s["thigh"], s["shank"],
+            s["m_ankle"]) == (2.0, 50.0, 1.25, None, False, 0.35, 0.42, 1.5)
+    msg = _message(browser)
+    assert "m_ankle" in msg and "shank" in msg
+    assert browser.execute_script("return window.__errors") == []
+    curves = browser.execute_script("return exopinExplorer.curves()")
+    want = browser.execute_script("var s = exopinExplorer.state(); s.omega = arguments[0];"
+                                  "return exopinExplorer.metrics(s)", curves["omega"])
+    assert curves["design"] == want

@@ -511,5 +511,28 @@
     message: function () { return $("message").textContent; }
   };
 
-  safely(function () { build(); syncAll(); render(); $("status").textContent = "ready"; })();
+  /* A design in the address: explorer.html#m_knee=2&ratio_knee=50&je_knee=1.5&friction=0&thigh=0.35
+   * (each value checked like a typed one; a je_* sets Je directly). */
+  function fromHash() {
+    var text = (window.location.hash || "").replace(/^#/, ""), notes = [];
+    if (!text) return;
+    text.split("&").forEach(function (item) {
+      var kv = item.split("="), key = decodeURIComponent(kv[0] || ""), raw = decodeURIComponent(kv[1] || "");
+      if (key === "friction") { state.friction = !(raw === "0" || raw === "false" || raw === "off"); return; }
+      if (key === "thigh" || key === "shank") {
+        var x = Number(raw);
+        if (LENGTHS.indexOf(x) < 0) { notes.push(key + ": " + JSON.stringify(raw) + " is not one of " + LENGTHS.join(", ") + " m; kept " + state[key]); return; }
+        state[key] = x;
+        return;
+      }
+      if (key === "je_hip" || key === "je_knee") jeDirect[key.slice(3)] = true;
+      if (!CONTROLS[key]) { notes.push("address: unknown parameter " + JSON.stringify(key) + " ignored"); return; }
+      var r = accept(key, raw);
+      if (r.message) notes.push(r.message);
+    });
+    syncAll();
+    say(notes.join("; "));
+  }
+
+  safely(function () { build(); syncAll(); render(); fromHash(); render(); $("status").textContent = "ready"; })();
 })();
