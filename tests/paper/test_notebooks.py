@@ -42,6 +42,7 @@ ALLOWED = {
         "exopin.leg.model": {"load_model"},
         "exopin.analysis.sweep": {"sweep", "frequency_markers"},
         "exopin.analysis.metrics": {"natural_frequencies"},
+        "exopin.explorer": {"explore"},
     },
 }
 
