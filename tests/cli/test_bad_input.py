@@ -99,6 +99,8 @@ COMMANDS: dict[str, Command] = {
                       name=None),
     "identify": Command(base=("log.csv",), number="--thigh", urdf="--base", output=("file", "id.urdf"),
                         required=(("log.csv",),), inputs=("log.csv",)),
+    "explore": Command(base=("--lengths", "0.42", "--samples", "64"), number="--samples",
+                       output=("file", "explorer.html"), required=(("-o",),), name=None),
 }
 """Every command the parser registers needs an entry (``test_every_command_has_an_entry``)."""
 
