@@ -147,6 +147,6 @@ def explore(output: str | os.PathLike[str] | None = None, *, lengths=LENGTHS, sa
     """
     if output is not None:
         return write_explorer(output, lengths=lengths, samples=samples)
-    from exopin.viewer.scene import notebook_frame
+    from exopin.viewer.static import notebook_frame
 
     return notebook_frame(explorer_html(lengths=lengths, samples=samples), height=height)
