@@ -239,3 +239,25 @@ def test_design_in_the_address(browser, page_url):
     want = browser.execute_script("var s = exopinExplorer.state(); s.omega = arguments[0];"
                                   "return exopinExplorer.metrics(s)", curves["omega"])
     assert curves["design"] == want
+
+
+def test_je_and_friction_controls(page):
+    """Je follows eq. 1 until set directly; friction off removes eq. 2 (the API agrees with the plot)."""
+    je1 = EXOROBOWALKER.knee.reflected_inertia
+    assert float(page.find_element("id", "box-je_knee").get_attribute("value")) == pytest.approx(je1, rel=1e-5)
+    assert not page.find_element("id", "box-je_knee").is_enabled()
+    page.execute_script("exopinExplorer.set('ratio_knee', 100)")  # eq. 1 follows the ratio
+    je100 = EXOROBOWALKER.with_ratio(knee=100).knee.reflected_inertia
+    assert float(page.find_element("id", "box-je_knee").get_attribute("value")) == pytest.approx(je100, rel=1e-5)
+    page.find_element("id", "direct-je_knee").click()
+    s = page.execute_script("return exopinExplorer.state()")
+    assert s["je_knee"] == pytest.approx(je100) and s["je_hip"] is None
+    d0 = _path(page, "torque_rms", "knee")
+    assert page.execute_script("return exopinExplorer.set('je_knee', 2.5)")["ok"]
+    assert _path(page, "torque_rms", "knee") != d0
+    page.find_element("id", "friction").click()
+    s = page.execute_script("return exopinExplorer.state()")
+    assert s["friction"] is False and s["je_knee"] == 2.5
+    curves = page.execute_script("return exopinExplorer.curves()")
+    res = evaluate(params_design(s), np.array(curves["omega"]), db_reference=EXOROBOWALKER, progress=False)
+    close(curves["design"], res, rtol=1e-9)

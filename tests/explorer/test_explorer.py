@@ -141,3 +141,11 @@ def test_public_api(tmp_path):
     assert html.count("<iframe srcdoc=") == 1 and "exopin-data" in html
     with pytest.raises(ExopinError):
         write_explorer(tmp_path / "no" / "e.html")
+
+
+def test_readme_states_the_size(page):
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    m = re.search(r"exopin explore -o explorer\.html\s+# one self-contained page, ([0-9.]+) MB", text)
+    assert m, "the README's explorer section states the page size"
+    assert float(m.group(1)) == round(len(page.encode()) / 1e6, 1)
+    assert (REPO / "docs" / "explorer.png").stat().st_size > 10_000

@@ -181,6 +181,7 @@
   var jeValue = {hip: LAW.rotor_inertia * 160 * 160, knee: LAW.rotor_inertia * 160 * 160};
   var reference = {params: JSON.parse(JSON.stringify(DATA.standard)), label: "standard ExoRoboWalker"};
   var last = null;
+  var refCache = null;                     // the reference's curves and markers until it or the band changes
 
   function $(id) { return document.getElementById(id); }
 
@@ -375,8 +376,10 @@
     var omega = omegaGrid();
     var p = designParams();
     var d = design(p), dr = design(reference.params);
-    var cur = evaluate(d, omega), ref = evaluate(dr, omega);
-    var mc = markers(d), mr = markers(dr);
+    var key = JSON.stringify([reference.params, omega[0], omega[omega.length - 1], omega.length]);
+    if (!refCache || refCache.key !== key) refCache = {key: key, ref: evaluate(dr, omega), markers: markers(dr)};
+    var cur = evaluate(d, omega), ref = refCache.ref;
+    var mc = markers(d), mr = refCache.markers;
     var plots = [["magnitude_db", "magnitude torque (eq. 18)", "dB"], ["torque_rms", "RMS torque", "N m"],
                  ["power_rms", "RMS power", "W"]];
     var html = [];
@@ -460,8 +463,9 @@
     });
     ["hip", "knee"].forEach(function (role) {
       $("direct-je_" + role).addEventListener("change", safely(function () {
+        var shown = design(designParams()).je[role === "hip" ? 0 : 1];  // eq. 1 (or the value set) before the switch
         jeDirect[role] = $("direct-je_" + role).checked;
-        if (jeDirect[role]) jeValue[role] = Math.min(CONTROLS["je_" + role].max, design(designParams()).je[role === "hip" ? 0 : 1]);
+        if (jeDirect[role]) jeValue[role] = Math.min(CONTROLS["je_" + role].max, shown);
         syncAll();
         render();
       }));
