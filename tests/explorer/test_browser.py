@@ -261,3 +261,26 @@ def test_je_and_friction_controls(page):
     curves = page.execute_script("return exopinExplorer.curves()")
     res = evaluate(params_design(s), np.array(curves["omega"]), db_reference=EXOROBOWALKER, progress=False)
     close(curves["design"], res, rtol=1e-9)
+
+
+def test_notebook_frame_works(browser, tmp_path):
+    """exopin.explore()'s inline object: the page runs inside the iframe's srcdoc."""
+    import exopin
+
+    host = tmp_path / "notebook.html"
+    host.write_text("<!DOCTYPE html><html><body>" + exopin.explore(lengths=(0.40, 0.42)).data + "</body></html>")
+    browser.get(host.as_uri())
+    frame = browser.find_element("tag name", "iframe")
+    browser.switch_to.frame(frame)
+    try:
+        _wait_for(browser, "return document.getElementById('status') && "
+                           "document.getElementById('status').textContent === 'ready'")
+        assert browser.execute_script("return exopinExplorer.lengths") == [0.40, 0.42]
+        got = browser.execute_script("return exopinExplorer.metrics(arguments[0])",
+                                     {**DEFAULT_PARAMS, "thigh": 0.40, "omega": [2.0, 5.0]})
+        res = evaluate(params_design({**DEFAULT_PARAMS, "thigh": 0.40}), [2.0, 5.0], db_reference=EXOROBOWALKER,
+                       progress=False)
+        close(got, res, rtol=1e-9)
+        assert browser.execute_script("return window.__errors") == []
+    finally:
+        browser.switch_to.default_content()

@@ -88,6 +88,10 @@ def test_standard_design_is_default_and_zero_db_ideal(basis):
     assert params_design(DEFAULT_PARAMS) == EXOROBOWALKER.renamed("explorer")
 
 
+def test_standard_lengths_always_there():
+    assert explorer_basis([0.3], samples=16).lengths == (0.3, 0.42)
+
+
 def test_bad_length_and_lengths(basis):
     with pytest.raises(ParameterError, match="thigh: must be one of"):
         explorer_metrics(basis, {**DEFAULT_PARAMS, "thigh": 0.43}, [1.0])

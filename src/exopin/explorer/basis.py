@@ -89,14 +89,15 @@ def _check_lengths(lengths) -> tuple[float, ...]:
         out.append(float(x))
     if not 1 <= len(out) <= MAX_LENGTHS or len(set(out)) != len(out):
         raise ParameterError(f"lengths: give 1 to {MAX_LENGTHS} distinct lengths, got {list(lengths)!r}")
-    return tuple(sorted(out))
+    # the standard design is the page's reference and eq. 18's denominator: its lengths are always there
+    return tuple(sorted(set(out) | {EXOROBOWALKER.thigh, EXOROBOWALKER.shank}))
 
 
 def explorer_basis(lengths=LENGTHS, *, samples: int = DEFAULT_SAMPLES, progress: bool = False) -> ExplorerBasis:
     """Compute the bases of every thigh x shank pair of ``lengths`` along the paper's swing.
 
     Args:
-        lengths: link lengths [m] (default :data:`LENGTHS`).
+        lengths: link lengths [m] (default :data:`LENGTHS`); the standard design's are added.
         samples: samples per period (the default is :func:`~exopin.analysis.sweep.sweep`'s).
         progress: show a progress bar.
     """

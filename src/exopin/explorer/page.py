@@ -87,7 +87,7 @@ J<sub>e</sub> follows eq. 1 from N unless set directly; friction follows eq. 2 a
 <label>shank l<sub>2</sub> <select id="shank"></select></label></div>
 <div class="note">Link lengths are discrete ({lengths} m): a length changes the kinematics, so each
 thigh &times; shank pair carries its own Pinocchio basis. Masses, J<sub>e</sub> and friction enter linearly and
-take any value.</div>
+take any value. The hip actuator sits on the fixed pelvis and adds nothing to the dynamics.</div>
 <div id="controls"></div>
 <label><input type="checkbox" id="friction"> friction (eq. 2) at hip and knee</label>
 <div><button id="pin" type="button">pin as reference</button><button id="unpin" type="button">standard reference</button>
