@@ -117,9 +117,10 @@ def test_page_deterministic(tmp_path, basis, page):
     assert explorer_html(basis) == page
     assert explorer_html() == page  # a fresh basis: the same bytes
     a, b = tmp_path / "a.html", tmp_path / "b.html"
-    for out in (a, b):
+    for out, seed, cwd in ((a, "1", tmp_path), (b, "12345", REPO)):  # another hash seed and folder
+        env = {"PYTHONPATH": str(REPO / "src"), "PATH": "/usr/bin:/bin", "PYTHONHASHSEED": seed}
         r = subprocess.run([sys.executable, "-m", "exopin", "explore", "-o", str(out)], capture_output=True,
-                           text=True, cwd=tmp_path, env={"PYTHONPATH": str(REPO / "src"), "PATH": "/usr/bin:/bin"})
+                           text=True, cwd=cwd, env=env)
         assert r.returncode == 0, r.stderr
         assert "MB" in r.stdout
     assert a.read_bytes() == b.read_bytes() == page.encode()
