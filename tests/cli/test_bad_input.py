@@ -102,6 +102,8 @@ COMMANDS: dict[str, Command] = {
                       name=None),
     "identify": Command(base=("log.csv",), number="--thigh", urdf="--base", output=("file", "id.urdf"),
                         required=(("log.csv",),), inputs=("log.csv",)),
+    "explore": Command(base=("--lengths", "0.42", "--samples", "64"), number="--samples",
+                       output=("file", "explorer.html"), required=(("-o",),), name=None),
     "gait": Command(base=("--subject-stature", "1.15", "--subject-mass", "21", "--samples", "32", "-q"),
                     number="--stride-time", urdf="positional", output=("dir", "gait_out"), required=(("-o",),)),
 }
