@@ -223,7 +223,10 @@ class GaitStudy:
               Block("figure", FIGURES["power"], caption="Power of each torque kind per joint.")]
         if self.vary is not None:
             b += [Block("heading", f"Design sweep: {self.vary_param}"),
-                  Block("figure", "vary.png", caption=f"Peak / RMS torque and work per stride against {self.vary_param}."),
+                  Block("text", f"The stride {self.results[0].speed}, the design with {self.vary_param} changed "
+                                "(everything else as above); vary.csv has the numbers."),
+                  Block("figure", "vary.png", caption=f"Peak / RMS torque and work per stride against {self.vary_param} "
+                                                      f"({self.results[0].speed})."),
                   Block("table", self.vary)]
         return b
 
