@@ -65,48 +65,9 @@
   <material name="actuator"><color rgba="0.20 0.35 0.75 1"/></material>
   <material name="pelvis"><color rgba="0.35 0.35 0.35 1"/></material>
 
-  <!-- an actuator housing: a cylinder on the joint axis (y), sized by its mass -->
-  <xacro:macro name="housing" params="role z">
-    <visual name="${role}_actuator">
-      <origin xyz="0 0 ${z}" rpy="${pi_2} 0 0"/>
-      <geometry><cylinder radius="$(arg ${role}_radius)" length="$(arg ${role}_width)"/></geometry>
-      <material name="actuator"/>
-    </visual>
-  </xacro:macro>
-
-  <!-- a massless link drawn as a cylinder of length len below its joint -->
-  <xacro:macro name="bar" params="role length">
-    <visual name="${role}_bar">
-      <origin xyz="0 0 ${-length/2}" rpy="0 0 0"/>
-      <geometry><cylinder radius="${r_link}" length="${length}"/></geometry>
-      <material name="frame"/>
-    </visual>
-  </xacro:macro>
-
-  <!-- a point mass m at z (zero rotational inertia: the paper's model) -->
-  <xacro:macro name="point_mass" params="m z">
-    <inertial>
-      <origin xyz="0 0 ${z}" rpy="0 0 0"/>
-      <mass value="${m}"/>
-      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
-    </inertial>
-  </xacro:macro>
-
-  <xacro:macro name="transmission" params="role">
-    <transmission name="${role}_transmission">
-      <type>transmission_interface/SimpleTransmission</type>
-      <joint name="${role}">
-        <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
-      </joint>
-      <actuator name="${role}_actuator">
-        <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
-        <mechanicalReduction>$(arg ${role}_ratio)</mechanicalReduction>
-        <drake:rotor_inertia value="$(arg ${role}_rotor)"/>
-        <drake:gear_ratio value="$(arg ${role}_ratio)"/>
-        <exopin:reflected_inertia value="$(arg ${role}_je)"/>
-      </actuator>
-    </transmission>
-  </xacro:macro>
+  <!-- the shared macros (housing, bar, point_mass, transmission, and the parts of the
+       human + exoskeleton leg) -->
+  <xacro:include filename="exoleg_macros.xacro"/>
 
   <xacro:macro name="record" params="role">
     <exopin:actuator role="${role}" mass="$(arg ${role}_mass)" ratio="$(arg ${role}_ratio)"

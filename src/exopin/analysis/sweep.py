@@ -23,7 +23,8 @@ from exopin.dynamics.regressor import IDEAL_P2P, Basis, MetricCurve, Params, des
 from exopin.exceptions import DesignError, TrajectoryError
 from exopin.analysis.metrics import METRICS, period_metrics, refine_minimum
 from exopin.leg.model import JOINT_ROLES, LegModel, load_model
-from exopin.dynamics.trajectory import DEFAULT_SAMPLES, PaperSwing, check_omega, check_samples
+from exopin.dynamics.trajectory import (DEFAULT_SAMPLES, HarmonicTrajectory, PaperSwing, check_omega,
+                                       check_samples, swing_for)
 
 ENGINES = ("regressor", "reference", "parallel")
 DEFAULT_OMEGA = (0.1, 10.0, 200)
@@ -59,11 +60,13 @@ def name_items(items: Item | Iterable[Item] | Mapping[str, Item]) -> list[tuple[
     if isinstance(items, Mapping):
         pairs = [(str(k), v) for k, v in items.items()]
     else:
-        if isinstance(items, (LegDesign, LegModel, str, os.PathLike)):
+        from exopin.leg.exo import ExoDesign
+
+        if isinstance(items, (LegDesign, ExoDesign, LegModel, str, os.PathLike)):
             items = [items]
         pairs = []
         for it in items:
-            if isinstance(it, LegDesign):
+            if isinstance(it, (LegDesign, ExoDesign)):
                 pairs.append((it.name, it))
             elif isinstance(it, LegModel):
                 pairs.append((it.name, it))
@@ -81,8 +84,11 @@ def name_items(items: Item | Iterable[Item] | Mapping[str, Item]) -> list[tuple[
 
 
 def joint_labels(nv: int, names: tuple[str, ...] = ()) -> tuple[str, ...]:
-    """Row labels of the joints: hip, knee for two-joint legs."""
-    return JOINT_ROLES if nv == 2 else tuple(names)
+    """Row labels of the joints: the model's own joint names (hip, knee[, ankle] for exopin's legs);
+    hip, knee for a two-joint leg whose names are not known."""
+    if names and len(names) == nv:
+        return tuple(names)
+    return JOINT_ROLES if nv == 2 else tuple(f"joint{i + 1}" for i in range(nv))
 
 
 @dataclass(frozen=True)
@@ -140,23 +146,31 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
     _check_engine(engine)
     w = omega_grid(*DEFAULT_OMEGA) if omegas is None else np.asarray(
         [check_omega(x) for x in np.atleast_1d(omegas)], dtype=float)
-    traj = PaperSwing() if trajectory is None else trajectory
     n = check_samples(samples)
     pairs = name_items(items)
     if not pairs:
         raise DesignError("design: give at least one design or URDF")
-    phase = traj.phase_samples(n, derivative)
-    nv = phase.q.shape[1]
-    out = {m: np.empty((len(pairs), len(w), nv)) for m in METRICS}
     disable = (not progress) if progress is not None else None
 
-    # resolve URDF paths to models once; designs stay designs (grouped by kinematics)
+    # resolve URDF paths (and human + exoskeleton designs) to models once; the paper's designs stay
+    # designs (grouped by kinematics)
+    from exopin.leg.exo import ExoDesign
+
     resolved: list[tuple[str, LegDesign | LegModel]] = []
     for name, it in pairs:
+        if isinstance(it, ExoDesign) and it.is_paper:
+            it = it.leg
         if isinstance(it, (LegDesign, LegModel)):
             resolved.append((name, it))
         else:
             resolved.append((name, load_model(it)))
+    first_names = next((it.joint_names for _, it in resolved if isinstance(it, LegModel)), ("hip", "knee"))
+    traj = swing_for(first_names) if trajectory is None else trajectory
+    if trajectory is not None and isinstance(traj, HarmonicTrajectory) and traj.nv != len(first_names):
+        traj = swing_for(first_names, traj)
+    phase = traj.phase_samples(n, derivative)
+    nv = phase.q.shape[1]
+    out = {m: np.empty((len(pairs), len(w), nv)) for m in METRICS}
     joint_names: tuple[str, ...] = ()
     for _, it in resolved:
         leg_nv = it.nv if isinstance(it, LegModel) else 2
@@ -165,6 +179,9 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
         if isinstance(it, LegModel):
             if nv == 2:
                 it.require_leg()
+            if joint_names and it.joint_names != joint_names and it.exo is not None:
+                raise TrajectoryError(f"design: {it.name} has joints {', '.join(it.joint_names)}, the others "
+                                      f"{', '.join(joint_names)}; sweep legs with the same joints together")
             joint_names = joint_names or it.joint_names
 
     def store(idx: list[int], metrics: dict[str, np.ndarray]) -> None:
@@ -217,6 +234,10 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
 
 def ideal_of(item: LegDesign | LegModel | str | os.PathLike) -> LegDesign | LegModel:
     """The ideal pendulum (Je = 0, no friction) of a design, model or URDF path."""
+    from exopin.leg.exo import ExoDesign
+
+    if isinstance(item, ExoDesign):
+        item = item.leg if item.is_paper else load_model(item)
     if isinstance(item, LegDesign):
         return item.ideal()
     leg = item if isinstance(item, LegModel) else load_model(item)
@@ -248,7 +269,12 @@ def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db
     A minimum on the grid's edge is returned as that edge (no interior minimum).
     ``db_reference`` is the ideal pendulum eq. 18 divides by (see :func:`evaluate`).
     """
-    traj = PaperSwing() if trajectory is None else trajectory
+    from exopin.leg.exo import ExoDesign
+
+    if isinstance(item, ExoDesign):
+        item = item.leg if item.is_paper else load_model(item)
+    names = item.joint_names if isinstance(item, LegModel) else ("hip", "knee")
+    traj = swing_for(names, trajectory)
     g = omega_grid(0.1, 10.0, 400, spacing="log") if grid is None else np.asarray(grid, float)
     phase = traj.phase_samples(check_samples(samples), derivative)
     if isinstance(item, LegDesign):

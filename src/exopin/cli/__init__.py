@@ -143,6 +143,11 @@ class Common:
         g.add_argument("--hip-phase-deg", type=number("deg"), default=180.0, help="hip phase [deg] (180)")
         g.add_argument("--knee-form", choices=("cosine", "sine"), default="cosine",
                        help="knee 32.5(1 - cos wt) (default) or 32.5(1 + sin wt)")
+        g.add_argument("--ankle-amplitude-deg", type=number("deg"), default=0.0,
+                       help="ankle motion A sin(wt + phase) + offset on a leg with an ankle joint [deg] "
+                            "(0: the ankle held at 0 deg)")
+        g.add_argument("--ankle-phase-deg", type=number("deg"), default=0.0, help="ankle phase [deg] (0)")
+        g.add_argument("--ankle-offset-deg", type=number("deg"), default=0.0, help="ankle offset [deg] (0)")
 
     @staticmethod
     def add_swing_options(p: argparse.ArgumentParser) -> None:
@@ -155,8 +160,8 @@ class Common:
         Common.add_trajectory_options(p)
 
     @staticmethod
-    def samples_from_args(args: argparse.Namespace):
-        """The joint states of one period that :meth:`add_swing_options` describe."""
+    def samples_from_args(args: argparse.Namespace, leg=None):
+        """The joint states of one period that :meth:`add_swing_options` describe (for ``leg``'s joints)."""
         from exopin.exceptions import TrajectoryError
         from exopin.dynamics.trajectory import SampledTrajectory, check_omega
 
@@ -165,14 +170,21 @@ class Common:
             return traj.sample(check_omega(args.omega) if args.omega is not None else None)
         if args.omega is None:
             raise TrajectoryError("omega: required (a finite number in (0, 10000] rad/s), e.g. --omega 4")
-        return Common.trajectory_from_args(args).sample(args.omega, args.samples, args.derivative)
+        return Common.trajectory_from_args(args, leg).sample(args.omega, args.samples, args.derivative)
 
     @staticmethod
-    def trajectory_from_args(args: argparse.Namespace):
-        """The trajectory the options describe."""
-        from exopin.dynamics.trajectory import PaperSwing
+    def trajectory_from_args(args: argparse.Namespace, leg=None):
+        """The trajectory the options describe; for a leg with an ankle, the ankle motion of the options
+        (held at 0 deg by default)."""
+        from exopin.dynamics.trajectory import PaperSwing, ankle_motion, swing_for
 
-        return PaperSwing(hip_phase_deg=args.hip_phase_deg, knee_form=args.knee_form)
+        swing = PaperSwing(hip_phase_deg=args.hip_phase_deg, knee_form=args.knee_form)
+        if leg is None:
+            return swing
+        ankle = ankle_motion(getattr(args, "ankle_amplitude_deg", 0.0) or 0.0,
+                             getattr(args, "ankle_phase_deg", 0.0) or 0.0,
+                             getattr(args, "ankle_offset_deg", 0.0) or 0.0)
+        return swing_for(leg.joint_names, swing, ankle if "ankle" in leg.joint_names else None)
 
     @staticmethod
     def add_output(p: argparse.ArgumentParser, *, required: bool = False, help: str = "output file") -> None:

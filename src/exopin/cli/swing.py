@@ -25,7 +25,7 @@ def run(args) -> int:
     if args.output is not None:
         check_output_path(args.output)
     leg = Common.leg_from_args(args)
-    samples = Common.samples_from_args(args)
+    samples = Common.samples_from_args(args, leg)
     if samples.q.shape[1] == 2:
         leg.require_leg()
     df = swing_frame(leg, samples, parts=args.parts)

@@ -348,3 +348,37 @@ class SampledTrajectory:
         if np.isnan(q).any():
             raise TrajectoryError(f"trajectory: {p!r} has missing angles")
         return cls.from_arrays(t, q, rule=rule, label=os.path.basename(p))
+
+
+LEG_JOINTS = ("hip", "knee", "ankle")
+"""The joints of exopin's legs, in velocity order."""
+
+
+def ankle_motion(amplitude_deg: float = 0.0, phase_deg: float = 0.0, offset_deg: float = 0.0) -> JointMotion:
+    r"""An ankle motion :math:`\theta_3 = c + A \sin(\omega t + \phi)` [deg]; the default holds the ankle at 0 deg."""
+    harmonics = ((amplitude_deg, phase_deg),) if amplitude_deg != 0.0 else ()
+    return JointMotion(offset_deg, harmonics)
+
+
+def swing_for(joint_names, trajectory: HarmonicTrajectory | None = None,
+              ankle: JointMotion | None = None) -> HarmonicTrajectory:
+    """A two-joint swing (hip, knee; default the paper's) fitted to a leg's joints.
+
+    For an exopin leg (joints among hip, knee, ankle) each joint takes its own motion:
+    hip and knee from ``trajectory``, the ankle from ``ankle`` (default: held at 0 deg,
+    the paper's swing with the ankle still). Any other leg with as many joints as the
+    trajectory is driven joint by joint in order.
+
+    Raises:
+        TrajectoryError: if the joints cannot be matched.
+    """
+    traj = PaperSwing() if trajectory is None else trajectory
+    names = tuple(joint_names)
+    if traj.nv == len(names) and (ankle is None or "ankle" not in names):
+        return traj
+    if traj.nv != 2 or not names or not set(names) <= set(LEG_JOINTS):
+        raise TrajectoryError(f"trajectory: drives {traj.nv} joints but the leg has {len(names)} "
+                              f"({', '.join(names) or 'none'})")
+    motion = {"hip": traj.joints[0], "knee": traj.joints[1], "ankle": ankle if ankle is not None else ankle_motion()}
+    label = traj.label if "ankle" not in names else f"{traj.label}, ankle {'at 0 deg' if ankle is None else 'moving'}"
+    return HarmonicTrajectory(tuple(motion[n] for n in names), label=label)

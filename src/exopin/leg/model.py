@@ -24,7 +24,7 @@ import pinocchio as pin
 from exopin.leg.design import LegDesign
 from exopin.exceptions import TrajectoryError, URDFError
 from exopin.io import parse_xml
-from exopin.leg.urdf import design_from_root, read_transmissions, read_urdf_text, render_urdf
+from exopin.leg.urdf import design_from_root, exo_from_root, read_transmissions, read_urdf_text, render_urdf
 
 JOINT_ROLES = ("hip", "knee")
 URDF_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.:/+-]{0,127}$")
@@ -110,6 +110,8 @@ class LegModel:
     design: LegDesign | None = None
     joint_names: tuple[str, ...] = ()
     ratio: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    exo: object | None = None
+    """The :class:`~exopin.leg.exo.ExoDesign` recorded in the URDF (human + exoskeleton leg), or None."""
 
     @property
     def nv(self) -> int:
@@ -155,7 +157,7 @@ class LegModel:
         m.damping[:] = 0.0
         m.friction[:] = 0.0
         return LegModel(m, self.urdf, self.name, self.design.ideal() if self.design else None,
-                        self.joint_names, self.ratio.copy())
+                        self.joint_names, self.ratio.copy(), self.exo.ideal() if self.exo is not None else None)
 
     def require_leg(self) -> None:
         """Check the model has the two joints (hip, knee) the paper's swing drives.
@@ -181,7 +183,9 @@ def load_model(source: str | os.PathLike[str] | LegDesign, *, name: str | None =
     Raises:
         URDFError: for unreadable, unsafe or malformed URDFs.
     """
-    if isinstance(source, LegDesign):
+    from exopin.leg.exo import ExoDesign
+
+    if isinstance(source, (LegDesign, ExoDesign)):
         text, stem = render_urdf(source), source.name
     else:
         text, stem = read_urdf_text(source)
@@ -193,6 +197,7 @@ def load_model(source: str | os.PathLike[str] | LegDesign, *, name: str | None =
         msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
         raise URDFError(f"URDF: Pinocchio cannot build a model: {msg}") from None
     design = design_from_root(root)
+    exo = exo_from_root(root)
     trans = read_transmissions(root)
     names = []
     ratio = np.ones(model.nv)
@@ -211,18 +216,19 @@ def load_model(source: str | os.PathLike[str] | LegDesign, *, name: str | None =
     for arr, what in ((model.damping, "damping"), (model.friction, "friction")):
         if not all(math.isfinite(v) and v >= 0 for v in arr):
             raise URDFError(f"URDF: joint {what} must be finite and >= 0")
-    if design is not None:
-        model.gravity.linear = np.array([0.0, 0.0, -design.gravity])
-    label = name or (design.name if design is not None else "") or stem or model.name
-    return LegModel(model, text, label, design, tuple(names), ratio)
+    recorded = design if design is not None else exo
+    if recorded is not None:
+        model.gravity.linear = np.array([0.0, 0.0, -recorded.gravity])
+    label = name or (recorded.name if recorded is not None else "") or stem or model.name
+    return LegModel(model, text, label, design, tuple(names), ratio, exo)
 
 
 def as_leg(source=None) -> LegModel:
     """The one way to turn what a user passes into a model.
 
     ``None`` is the standard design (:data:`~exopin.leg.design.EXOROBOWALKER`); a
-    :class:`LegModel` is returned as is; a :class:`~exopin.leg.design.LegDesign`, a
-    URDF path or URDF text goes through :func:`load_model`.
+    :class:`LegModel` is returned as is; a :class:`~exopin.leg.design.LegDesign`, an
+    :class:`~exopin.leg.exo.ExoDesign`, a URDF path or URDF text goes through :func:`load_model`.
     """
     if isinstance(source, LegModel):
         return source

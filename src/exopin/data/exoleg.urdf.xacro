@@ -1,0 +1,1 @@
+../../../urdf/exoleg.urdf.xacro

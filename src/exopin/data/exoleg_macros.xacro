@@ -1,0 +1,1 @@
+../../../urdf/exoleg_macros.xacro

@@ -1,0 +1,406 @@
+r"""The human in the device: thigh, shank and foot of a subject from anthropometric tables.
+
+Per segment (docs/conventions.md, "Beyond the paper"; ../shared/gait.md):
+
+.. math:: m = f_m\,M, \qquad l = f_l\,H, \qquad c = f_c\,l, \qquad I = m\,(f_r\,l)^2
+
+with body mass ``M``, stature ``H``, the centre of mass ``c`` measured from
+the proximal end and ``I`` the moment of inertia about the centre of mass for
+rotation in the sagittal plane (about the medio-lateral axis).
+
+Tables shipped (all from adults; scaled to a child they are an approximation
+and every output that uses one says so, see :attr:`Subject.note`):
+
+* ``de_leva_male`` (default), ``de_leva_female``: de Leva 1996 (J Biomech
+  29:1223-1230, Table 4). The thigh runs hip to knee joint centre, the shank
+  knee joint centre to the lateral malleolus (taken as the ankle joint), the
+  foot heel to the tip of the longest toe. The radius of gyration for
+  sagittal-plane rotation is de Leva's **transverse** column (rotation about the
+  medio-lateral axis): thigh 0.329/0.364, shank 0.249/0.267, foot 0.245/0.279
+  (male/female); ``gyration="sagittal"`` selects his sagittal column
+  (rotation about the antero-posterior axis) instead.
+* ``winter``: Winter 2009, Table 4.1 (Dempster): masses, CoM and radius of
+  gyration about the CoM; lengths as fractions of stature from Drillis and
+  Contini (thigh 0.245, shank 0.246, foot 0.152). Winter's foot fractions
+  refer to ankle-to-metatarsal-head; here they are applied to the foot length
+  (an approximation).
+
+A user table (TOML or CSV) has one row per segment ``thigh, shank, foot`` with
+columns ``segment, mass, length, com, gyration`` (fractions as above); or give
+measured segment lengths [m] and masses [kg] directly.
+
+Foot geometry in the sagittal plane: the foot's long axis (heel to toe) runs
+forward one ankle height (``ankle_height`` x stature, 0.039 after Drillis and
+Contini) below the ankle joint; the heel lies ``heel`` x foot length behind the
+joint (0.25 by default, an assumption: no table gives it). Both are parameters.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from exopin.exceptions import DesignError
+
+SEGMENTS = ("thigh", "shank", "foot")
+COLUMNS = ("mass", "length", "com", "gyration")
+STATURE_RANGE = (0.5, 2.5)
+MASS_RANGE = (5.0, 200.0)
+GYRATION_COLUMNS = ("transverse", "sagittal")
+ADULT_NOTE = ("segment values scaled from an adult table ({table}); children's legs differ, "
+              "so these are approximations")
+
+
+def _frac(value: Any, *, param: str, high: float = 1.0, allow_zero: bool = False) -> float:
+    """A fraction in (0, high] (or [0, high]); raises DesignError naming ``param``."""
+    lo = "[" if allow_zero else "("
+    msg = f"{param}: must be a finite number in {lo}0, {high:g}]"
+    if isinstance(value, bool):
+        raise DesignError(f"{msg}, got {value!r}")
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise DesignError(f"{msg}, got {value!r}") from None
+    if not (math.isfinite(x) and x <= high and (x >= 0 if allow_zero else x > 0)):
+        raise DesignError(f"{msg}, got {value!r}")
+    return x
+
+
+@dataclass(frozen=True)
+class SegmentFractions:
+    """One row of a table: mass / body mass, length / stature, CoM / length, radius of gyration / length."""
+
+    mass: float
+    length: float
+    com: float
+    gyration: float
+
+    def checked(self, where: str) -> SegmentFractions:
+        """The row with every fraction validated (mass, com, gyration in (0, 1], length in (0, 1])."""
+        return SegmentFractions(*(_frac(getattr(self, c), param=f"{where} {c}") for c in COLUMNS))
+
+
+@dataclass(frozen=True)
+class SegmentTable:
+    """An anthropometric table: fractions per segment (thigh, shank, foot).
+
+    Attributes:
+        name: table name (shown in outputs).
+        thigh, shank, foot: the rows.
+        adult: the table comes from adults (outputs for small statures say so).
+    """
+
+    name: str
+    thigh: SegmentFractions
+    shank: SegmentFractions
+    foot: SegmentFractions
+    adult: bool = True
+
+    def row(self, segment: str) -> SegmentFractions:
+        """The row of ``segment``."""
+        return getattr(self, segment)
+
+
+def _deleva(stature: float, rows: dict[str, tuple[float, float, float, float, float]],
+            gyration: str) -> dict[str, SegmentFractions]:
+    out = {}
+    for seg, (length, mass, com, r_sag, r_trans) in rows.items():
+        r = r_trans if gyration == "transverse" else r_sag
+        out[seg] = SegmentFractions(mass, length / stature, com, r)
+    return out
+
+
+# de Leva 1996, Table 4: segment length [m] (for the mean stature), mass / body mass, CoM / length from the
+# proximal end (foot: from the heel), radius of gyration / length: sagittal, transverse column
+_DE_LEVA_MALE = {"thigh": (0.4222, 0.1416, 0.4095, 0.329, 0.329),
+                 "shank": (0.4340, 0.0433, 0.4459, 0.255, 0.249),
+                 "foot": (0.2581, 0.0137, 0.4415, 0.257, 0.245)}
+_DE_LEVA_FEMALE = {"thigh": (0.3685, 0.1478, 0.3612, 0.369, 0.364),
+                   "shank": (0.4323, 0.0481, 0.4416, 0.271, 0.267),
+                   "foot": (0.2283, 0.0129, 0.4014, 0.299, 0.279)}
+DE_LEVA_STATURE = {"de_leva_male": 1.741, "de_leva_female": 1.735}
+# Winter 2009, Table 4.1 (Dempster): mass fraction, CoM from proximal, radius of gyration about the CoM;
+# lengths from Drillis and Contini (fractions of stature)
+_WINTER = {"thigh": SegmentFractions(0.100, 0.245, 0.433, 0.323),
+           "shank": SegmentFractions(0.0465, 0.246, 0.433, 0.302),
+           "foot": SegmentFractions(0.0145, 0.152, 0.50, 0.475)}
+TABLES = ("de_leva_male", "de_leva_female", "winter")
+ANKLE_HEIGHT = 0.039
+"""Ankle height / stature (Drillis and Contini, in Winter 2009)."""
+HEEL = 0.25
+"""Heel behind the ankle joint / foot length (an assumption; no table gives it)."""
+
+
+def builtin_table(name: str, gyration: str = "transverse") -> SegmentTable:
+    """One of :data:`TABLES`; ``gyration`` picks de Leva's column (transverse: sagittal-plane rotation)."""
+    if gyration not in GYRATION_COLUMNS:
+        raise DesignError(f"gyration: must be one of {', '.join(GYRATION_COLUMNS)}, got {gyration!r}")
+    if name == "de_leva_male":
+        rows = _deleva(DE_LEVA_STATURE[name], _DE_LEVA_MALE, gyration)
+    elif name == "de_leva_female":
+        rows = _deleva(DE_LEVA_STATURE[name], _DE_LEVA_FEMALE, gyration)
+    elif name == "winter":
+        rows = dict(_WINTER)
+    else:
+        raise DesignError(f"table: must be one of {', '.join(TABLES)} or a .toml/.csv file, got {name!r}")
+    label = name if name == "winter" or gyration == "transverse" else f"{name} ({gyration} radii)"
+    return SegmentTable(label, **rows)
+
+
+def read_table(path: str | os.PathLike[str]) -> SegmentTable:
+    """A user table from a TOML file (``[thigh] mass = ... length = ... com = ... gyration = ...``,
+    optionally ``name`` and ``adult`` at the top) or a CSV file (columns ``segment, mass, length,
+    com, gyration``, one row per segment).
+
+    Raises:
+        DesignError: missing file, segment or column, or a value that is not a fraction in (0, 1].
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise DesignError(f"table: file {str(p)!r} does not exist")
+    rows: dict[str, dict[str, Any]] = {}
+    name, adult = p.stem, True
+    try:
+        if p.suffix.lower() == ".toml":
+            data = tomllib.loads(p.read_text(encoding="utf-8"))
+            name = str(data.get("name", name))
+            adult = bool(data.get("adult", True))
+            for seg in SEGMENTS:
+                if isinstance(data.get(seg), dict):
+                    rows[seg] = data[seg]
+        elif p.suffix.lower() == ".csv":
+            with p.open(newline="", encoding="utf-8") as f:
+                reader = csv.DictReader(f)
+                cols = [c.strip() for c in (reader.fieldnames or [])]
+                for c in ("segment",) + COLUMNS:
+                    if c not in cols:
+                        raise DesignError(f"table: {str(p)!r} has no column {c!r} (needs segment, "
+                                          f"{', '.join(COLUMNS)})")
+                for r in reader:
+                    r = {k.strip(): (v or "").strip() for k, v in r.items() if k is not None}
+                    rows[r["segment"]] = r
+        else:
+            raise DesignError(f"table: {str(p)!r} must be a .toml or .csv file")
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError, csv.Error) as e:
+        raise DesignError(f"table: cannot read {str(p)!r}: {str(e).splitlines()[0]}") from None
+    out = {}
+    for seg in SEGMENTS:
+        if seg not in rows:
+            raise DesignError(f"table: {str(p)!r} has no row for segment {seg!r}")
+        for c in COLUMNS:
+            if c not in rows[seg] or rows[seg][c] in ("", None):
+                raise DesignError(f"table: {str(p)!r} segment {seg!r} has no {c!r} value")
+        out[seg] = SegmentFractions(*(rows[seg][c] for c in COLUMNS)).checked(f"table {seg}")
+    return SegmentTable(name, adult=adult, **out)
+
+
+def resolve_table(table: str | os.PathLike[str] | SegmentTable, gyration: str = "transverse") -> SegmentTable:
+    """A table by name, file path or object."""
+    if isinstance(table, SegmentTable):
+        return table
+    s = str(table)
+    if s in TABLES:
+        return builtin_table(s, gyration)
+    if s.lower().endswith((".toml", ".csv")):
+        return read_table(s)
+    return builtin_table(s, gyration)  # raises with the list of names
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One body segment in the sagittal plane.
+
+    Attributes:
+        name: ``thigh``, ``shank`` or ``foot``.
+        mass: m [kg].
+        length: l [m] (thigh: hip to knee; shank: knee to ankle; foot: heel to toe).
+        com: distance of the centre of mass from the proximal end along the segment [m]
+            (foot: from the heel along heel-to-toe).
+        inertia: I about the centre of mass for sagittal-plane rotation [kg m^2].
+    """
+
+    name: str
+    mass: float
+    length: float
+    com: float
+    inertia: float
+
+    @property
+    def gyration(self) -> float:
+        """Radius of gyration about the CoM [m], ``sqrt(I/m)``."""
+        return math.sqrt(self.inertia / self.mass)
+
+
+@dataclass(frozen=True)
+class Subject:
+    """A subject's leg (thigh, shank, foot) from stature, body mass and a table, or measured.
+
+    Attributes:
+        stature: H [m], 0.5 ... 2.5.
+        mass: body mass M [kg], 5 ... 200.
+        table: a name of :data:`TABLES`, a ``.toml``/``.csv`` path, or a :class:`SegmentTable`.
+        gyration: de Leva's radius column, ``transverse`` (default: rotation in the sagittal
+            plane) or ``sagittal``.
+        lengths: measured segment lengths [m] by segment name (override the table's).
+        masses: measured segment masses [kg] by segment name (override the table's).
+        ankle_height: ankle joint above the sole / stature (0.039).
+        heel: heel behind the ankle joint / foot length (0.25).
+        name: subject name (URDF link prefix stays ``human_``).
+    """
+
+    stature: float = 1.741
+    mass: float = 73.0
+    table: Any = "de_leva_male"
+    gyration: str = "transverse"
+    lengths: tuple[tuple[str, float], ...] = ()
+    masses: tuple[tuple[str, float], ...] = ()
+    ankle_height: float = ANKLE_HEIGHT
+    heel: float = HEEL
+    name: str = "subject"
+    _table: SegmentTable = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        for attr, (lo, hi), unit in (("stature", STATURE_RANGE, "m"), ("mass", MASS_RANGE, "kg")):
+            v = getattr(self, attr)
+            msg = f"subject_{attr}: must be a finite number in [{lo:g}, {hi:g}] {unit}"
+            if isinstance(v, bool):
+                raise DesignError(f"{msg}, got {v!r}")
+            try:
+                x = float(v)
+            except (TypeError, ValueError):
+                raise DesignError(f"{msg}, got {v!r}") from None
+            if not (math.isfinite(x) and lo <= x <= hi):
+                raise DesignError(f"{msg}, got {v!r}")
+            set_(self, attr, x)
+        if isinstance(self.table, os.PathLike):
+            set_(self, "table", str(self.table))
+        set_(self, "_table", resolve_table(self.table, self.gyration))
+        for attr, unit, hi in (("lengths", "m", 2.0), ("masses", "kg", 100.0)):
+            raw = getattr(self, attr)
+            items = tuple(sorted(dict(raw).items())) if raw else ()
+            checked = []
+            for seg, v in items:
+                if seg not in SEGMENTS:
+                    raise DesignError(f"subject {attr}: segment must be one of {', '.join(SEGMENTS)}, got {seg!r}")
+                msg = f"subject {seg} {attr[:-1] if attr == 'lengths' else 'mass'}: must be a finite number in (0, {hi:g}] {unit}"
+                try:
+                    x = float(v)
+                except (TypeError, ValueError):
+                    raise DesignError(f"{msg}, got {v!r}") from None
+                if isinstance(v, bool) or not (math.isfinite(x) and 0 < x <= hi):
+                    raise DesignError(f"{msg}, got {v!r}")
+                checked.append((seg, x))
+            set_(self, attr, tuple(checked))
+        set_(self, "ankle_height", _frac(self.ankle_height, param="subject ankle_height", high=0.2, allow_zero=True))
+        set_(self, "heel", _frac(self.heel, param="subject heel", allow_zero=True))
+        from exopin.leg.design import check_name
+
+        check_name(self.name, param="subject name")
+
+    @property
+    def segment_table(self) -> SegmentTable:
+        """The resolved table."""
+        return self._table
+
+    def segment(self, name: str) -> Segment:
+        """Mass, length, CoM and sagittal inertia of one segment (``m = f_m M``, ``l = f_l H``,
+        ``c = f_c l``, ``I = m (f_r l)^2``)."""
+        if name not in SEGMENTS:
+            raise DesignError(f"segment: must be one of {', '.join(SEGMENTS)}, got {name!r}")
+        row = self._table.row(name)
+        length = dict(self.lengths).get(name, row.length * self.stature)
+        mass = dict(self.masses).get(name, row.mass * self.mass)
+        r = row.gyration * length
+        return Segment(name, mass, length, row.com * length, mass * r * r)
+
+    @property
+    def thigh(self) -> Segment:
+        """The thigh."""
+        return self.segment("thigh")
+
+    @property
+    def shank(self) -> Segment:
+        """The shank."""
+        return self.segment("shank")
+
+    @property
+    def foot(self) -> Segment:
+        """The foot."""
+        return self.segment("foot")
+
+    @property
+    def segments(self) -> tuple[Segment, Segment, Segment]:
+        """(thigh, shank, foot)."""
+        return (self.thigh, self.shank, self.foot)
+
+    @property
+    def ankle_drop(self) -> float:
+        """Height of the ankle joint above the foot's heel-to-toe axis [m]."""
+        return self.ankle_height * self.stature
+
+    @property
+    def foot_com(self) -> tuple[float, float]:
+        """Foot CoM relative to the ankle joint at 0 deg: (forward, down) [m]."""
+        f = self.foot
+        return (f.com - self.heel * f.length, self.ankle_drop)
+
+    @property
+    def leg_length(self) -> float:
+        """Thigh + shank + ankle height [m] (gait.md's leg length)."""
+        return self.thigh.length + self.shank.length + self.ankle_drop
+
+    @property
+    def measured(self) -> bool:
+        """Every segment length and mass measured (no table value used)."""
+        return len(self.lengths) == 3 and len(self.masses) == 3
+
+    @property
+    def note(self) -> str:
+        """What every output using this subject says about the table (empty when measured)."""
+        if self.measured or not self._table.adult:
+            return ""
+        return ADULT_NOTE.format(table=self._table.name)
+
+    def frame(self):
+        """The segment table as a DataFrame (segment, mass, length, com, inertia, gyration)."""
+        import pandas as pd
+
+        return pd.DataFrame([{"segment": s.name, "mass_kg": s.mass, "length_m": s.length, "com_m": s.com,
+                              "inertia_kgm2": s.inertia, "gyration_m": s.gyration} for s in self.segments])
+
+    def to_dict(self) -> dict[str, Any]:
+        """A plain record (inverse of :meth:`from_dict`); a table object is recorded by name."""
+        t = self.table if not isinstance(self.table, SegmentTable) else self.table.name
+        return {"stature": self.stature, "mass": self.mass, "table": t, "gyration": self.gyration,
+                "lengths": dict(self.lengths), "masses": dict(self.masses),
+                "ankle_height": self.ankle_height, "heel": self.heel, "name": self.name}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> Subject:
+        """Rebuild from :meth:`to_dict` output or a TOML ``[subject]`` table."""
+        kw = dict(d)
+        known = {"stature", "mass", "table", "gyration", "lengths", "masses", "ankle_height", "heel", "name"}
+        unknown = sorted(set(kw) - known)
+        if unknown:
+            raise DesignError(f"subject: unknown key {unknown[0]!r}; known: {', '.join(sorted(known))}")
+        for k in ("lengths", "masses"):
+            if k in kw:
+                if not isinstance(kw[k], dict):
+                    raise DesignError(f"subject {k}: must be a table segment -> value, got {kw[k]!r}")
+                kw[k] = tuple(kw[k].items())
+        return cls(**kw)
+
+    def with_(self, **kw) -> Subject:
+        """A copy with fields changed."""
+        return replace(self, **kw)
+
+
+def child(stature: float = 1.15, mass: float = 21.0, **kw) -> Subject:
+    """A child's leg from an adult table scaled by stature and body mass (an approximation)."""
+    return Subject(stature=stature, mass=mass, name=kw.pop("name", "child"), **kw)
