@@ -20,6 +20,7 @@
   <xacro:arg name="ankle_mode" default="none"/>
   <xacro:arg name="parts" default="[]"/>
   <xacro:arg name="record" default="{}"/>
+  <xacro:arg name="note" default=""/>
   <xacro:arg name="link_radius" default="0.015"/>
 
   <xacro:property name="r_link" value="$(arg link_radius)"/>
@@ -33,7 +34,7 @@
 
   <xacro:include filename="exoleg_macros.xacro"/>
 
-  <exopin:exo version="1" record="$(arg record)"/>
+  <exopin:exo version="1" note="$(arg note)" record="$(arg record)"/>
 
   <xacro:if value="$(arg mujoco)">
     <!-- MuJoCo: keep the inertials exactly as given (no inertia from geoms, no fusing); a massless

@@ -99,6 +99,9 @@ COMMANDS: dict[str, Command] = {
                       name=None),
     "identify": Command(base=("log.csv",), number="--thigh", urdf="--base", output=("file", "id.urdf"),
                         required=(("log.csv",),), inputs=("log.csv",)),
+    "subject": Command(base=("--subject-stature", "1.15", "--subject-mass", "21"), number="--subject-stature",
+                       output=("file", "subject.csv"), required=(("--subject-stature", "1.15"), ("--subject-mass", "21")),
+                       name=None),
 }
 """Every command the parser registers needs an entry (``test_every_command_has_an_entry``)."""
 

@@ -34,8 +34,10 @@ from exopin.analysis.metrics import METRICS
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES
 from exopin.leg.variants import PARAMETERS, apply_params
 
-AXIS_PARAMETERS = tuple(k for k, unit in PARAMETERS.items() if unit != "bool")
-"""Parameters a map axis may vary (every numeric variant parameter)."""
+EXO_AXES = ("knee_position", "ankle_position", "bar_mass", "thigh_bar", "shank_bar")
+"""Axes of a human + exoskeleton base design (:class:`~exopin.leg.exo.ExoDesign`)."""
+AXIS_PARAMETERS = tuple(k for k, unit in PARAMETERS.items() if unit != "bool") + EXO_AXES
+"""Parameters a map axis may vary (every numeric variant parameter; the exoskeleton's with an ExoDesign base)."""
 MAX_AXIS_VALUES = 1000
 """Most values along one axis."""
 MAX_CELLS = 2_000_000
@@ -96,10 +98,27 @@ def _check_fixed(fixed: Mapping[str, Any] | None, *axes: str) -> dict[str, Any]:
     return fixed
 
 
-def _iter_designs(base: LegDesign, param_x: str, xs, param_y: str, ys, fixed: dict[str, Any]):
+def apply_axes(base, params: Mapping[str, Any]):
+    """``params`` applied to a LegDesign, or to an ExoDesign (its leg's parameters and :data:`EXO_AXES`)."""
+    from exopin.leg.exo import ExoDesign
+
+    if not isinstance(base, ExoDesign):
+        exo = [k for k in params if k in EXO_AXES]
+        if exo:
+            raise DesignError(f"{exo[0]}: an exoskeleton parameter; give a subject or exoskeleton options "
+                              "(e.g. --knee-position 1) to map it")
+        return apply_params(base, params)
+    leg = {k: v for k, v in params.items() if k not in EXO_AXES}
+    kw = {k: v for k, v in params.items() if k in EXO_AXES and k != "bar_mass"}
+    if "bar_mass" in params:
+        kw.update(thigh_bar=params["bar_mass"], shank_bar=params["bar_mass"])
+    return base.with_(leg=apply_params(base.leg, leg), **kw)
+
+
+def _iter_designs(base, param_x: str, xs, param_y: str, ys, fixed: dict[str, Any]):
     for i, x in enumerate(xs):
         for j, y in enumerate(ys):
-            yield apply_params(base, {**fixed, param_x: float(x), param_y: float(y)}).renamed(f"map_{i}_{j}")
+            yield apply_axes(base, {**fixed, param_x: float(x), param_y: float(y)}).renamed(f"map_{i}_{j}")
 
 
 @contextlib.contextmanager
@@ -171,8 +190,10 @@ def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metr
     metric = _check_metric(metric)
     if best not in BEST:
         raise TrajectoryError(f"best: must be one of {', '.join(BEST)}, got {best!r}")
-    if not isinstance(base, LegDesign):
-        raise DesignError(f"base: must be a LegDesign, got {type(base).__name__}")
+    from exopin.leg.exo import ExoDesign
+
+    if not isinstance(base, (LegDesign, ExoDesign)):
+        raise DesignError(f"base: must be a LegDesign or an ExoDesign, got {type(base).__name__}")
     if omegas is None:
         from exopin.analysis.sweep import DEFAULT_OMEGA
 
@@ -196,7 +217,7 @@ def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metr
         # the grid's corners first: a value out of range fails before any computation
         corners = [(x, y) for x in {xs.min(), xs.max()} for y in {ys.min(), ys.max()}]
         for x, y in corners:
-            apply_params(base, {**fixed, param_x: float(x), param_y: float(y)})
+            apply_axes(base, {**fixed, param_x: float(x), param_y: float(y)})
         # designs are built block by block (a million LegDesign objects would not fit)
         designs = _iter_designs(base, param_x, xs, param_y, ys, fixed)
         for start in range(0, nx * ny, DESIGN_BLOCK):

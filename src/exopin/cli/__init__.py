@@ -19,7 +19,7 @@ import warnings
 from exopin.exceptions import ExopinError, ExopinWarning
 
 COMMANDS = ("urdf", "variants", "swing", "sweep", "reproduce", "view", "map", "validate",
-            "freeswing", "select", "identify")
+            "freeswing", "select", "identify", "subject")
 
 _UNIT_SCALE = {
     "m": {"m": 1.0, "cm": 0.01, "mm": 0.001},
@@ -97,6 +97,87 @@ class Common:
         g.add_argument("--inertia-scale", type=number(), help="multiply Je of hip and knee")
         g.add_argument("--no-friction", action="store_true", help="no joint friction (tau_f = 0)")
         g.add_argument("--no-inertia", action="store_true", help="no reflected inertia (Je = 0)")
+        Common.add_exo_options(p)
+
+    @staticmethod
+    def add_exo_options(p: argparse.ArgumentParser) -> None:
+        """The subject and exoskeleton options (beyond the paper) and ``--design FILE.toml``."""
+        g = p.add_argument_group("the child in the device (beyond the paper; default: the paper's leg)")
+        g.add_argument("--design", metavar="TOML", help="design file: [leg], [subject], [exo] tables "
+                       "(options given here override it)")
+        g.add_argument("--subject-stature", type=number("m"), help="subject's stature [m] (0.5-2.5)")
+        g.add_argument("--subject-mass", type=number("kg"), help="subject's body mass [kg] (5-200)")
+        g.add_argument("--table", help="segment table: de_leva_male (default), de_leva_female, winter, "
+                       "or a .toml/.csv file (columns segment, mass, length, com, gyration)")
+        g.add_argument("--gyration", choices=("transverse", "sagittal"),
+                       help="de Leva's radius-of-gyration column (transverse: sagittal-plane rotation, default)")
+        for seg in ("thigh", "shank", "foot"):
+            g.add_argument(f"--subject-{seg}", type=number("m"), help=f"measured {seg} length [m]")
+            g.add_argument(f"--subject-{seg}-mass", type=number("kg"), help=f"measured {seg} mass [kg]")
+        g.add_argument("--body", choices=("both", "exo", "human"),
+                       help="bodies in the model (default: both with a subject, exo otherwise)")
+        g.add_argument("--hip-joint", choices=("actuated", "passive", "none"), help="hip joint (actuated)")
+        g.add_argument("--knee-joint", choices=("actuated", "passive", "none"), help="knee joint (actuated)")
+        g.add_argument("--ankle", dest="ankle_joint", choices=("actuated", "passive", "none"),
+                       help="ankle joint: actuated (the ankle actuator's ratio and Je), passive (free) or "
+                            "none (absent, the paper's)")
+        g.add_argument("--ankle-ratio", type=number(), help="gear ratio N of the ankle actuator")
+        g.add_argument("--ankle-je", type=number("kg m^2"), help="reflected inertia of the ankle actuator [kg m^2]")
+        g.add_argument("--knee-position", type=number(), help="knee actuator along the thigh from the hip, "
+                       "0-1 (1: at the knee, the paper's)")
+        g.add_argument("--ankle-position", type=number(), help="ankle actuator along the shank from the knee, "
+                       "0-1 (1: at the ankle)")
+        g.add_argument("--bar-mass", type=number(), help="mass per length of thigh and shank bars [kg/m] (0)")
+        g.add_argument("--thigh-bar", type=number(), help="thigh bar mass per length [kg/m]")
+        g.add_argument("--shank-bar", type=number(), help="shank bar mass per length [kg/m]")
+        g.add_argument("--cuff", action="append", default=None, metavar="SEG:MASS:POS",
+                       help="a cuff on thigh or shank: mass [kg] at a fraction of the segment (repeatable)")
+
+    _EXO_ARGS = {"subject": (("subject_stature", "stature"), ("subject_mass", "mass"), ("table", "table"),
+                             ("gyration", "gyration")),
+                 "exo": (("body", "body"), ("hip_joint", "hip"), ("knee_joint", "knee"), ("ankle_joint", "ankle"),
+                         ("knee_position", "knee_position"), ("ankle_position", "ankle_position"),
+                         ("bar_mass", "bar_mass"), ("thigh_bar", "thigh_bar"), ("shank_bar", "shank_bar")),
+                 "leg": (("ankle_ratio", "ankle_ratio"), ("ankle_je", "ankle_je"))}
+
+    @classmethod
+    def design_spec(cls, args: argparse.Namespace) -> dict:
+        """The design spec (exopin.leg.designfile) of the file and the options (the options win)."""
+        from exopin.leg.designfile import empty_spec, merge_specs, read_design_file
+
+        base = read_design_file(args.design) if getattr(args, "design", None) else empty_spec()
+        over = empty_spec()
+        over["leg"].update(cls.design_params(args))
+        over["name"] = getattr(args, "name", None)
+        for sec, pairs in cls._EXO_ARGS.items():
+            for attr, key in pairs:
+                v = getattr(args, attr, None)
+                if v is not None:
+                    over[sec][key] = v
+        for seg in ("thigh", "shank", "foot"):
+            length, mass = getattr(args, f"subject_{seg}", None), getattr(args, f"subject_{seg}_mass", None)
+            if length is not None:
+                over["subject"].setdefault("lengths", {})[seg] = length
+            if mass is not None:
+                over["subject"].setdefault("masses", {})[seg] = mass
+        if over["subject"] and (base["subject"].get("lengths") or base["subject"].get("masses")):
+            for k in ("lengths", "masses"):
+                if k in over["subject"]:
+                    over["subject"][k] = {**base["subject"].get(k, {}), **over["subject"][k]}
+        cuffs = getattr(args, "cuff", None)
+        if cuffs:
+            from exopin.leg.designfile import parse_cuff
+
+            over["exo"]["cuffs"] = [parse_cuff(c) for c in cuffs]
+        return merge_specs(base, over)
+
+    @classmethod
+    def has_design_options(cls, args: argparse.Namespace) -> bool:
+        """Any design option or a design file given."""
+        if cls.design_params(args) or getattr(args, "design", None):
+            return True
+        spec = cls.design_spec(args)
+        return bool(spec["subject"] or spec["exo"] or spec["leg"])
 
     @staticmethod
     def design_params(args: argparse.Namespace) -> dict:
@@ -112,13 +193,34 @@ class Common:
 
     @classmethod
     def design_from_args(cls, args: argparse.Namespace):
-        """The LegDesign the design options describe."""
-        from exopin.leg.design import EXOROBOWALKER
-        from exopin.leg.variants import apply_params
+        """The design the options (and ``--design``) describe: a LegDesign for the paper's leg, an
+        ExoDesign with a subject or exoskeleton options."""
+        from exopin.exceptions import ExopinWarning
+        from exopin.leg.designfile import build_design
 
-        d = apply_params(EXOROBOWALKER, cls.design_params(args))
-        name = getattr(args, "name", None)
-        return d.renamed(name) if name else d
+        d = build_design(cls.design_spec(args))
+        note = getattr(d, "note", "")
+        if note:
+            warnings.warn(note, ExopinWarning, stacklevel=2)
+        return d
+
+    @classmethod
+    def paper_design_from_args(cls, args: argparse.Namespace, command: str):
+        """The LegDesign of commands that model the paper's leg only.
+
+        Raises:
+            DesignError: if the options describe a human or an exoskeleton beyond the paper's.
+        """
+        from exopin.exceptions import DesignError
+        from exopin.leg.exo import ExoDesign
+
+        d = cls.design_from_args(args)
+        if isinstance(d, ExoDesign):
+            if not d.is_paper:
+                raise DesignError(f"{command}: models the paper's leg only (no subject, exoskeleton options "
+                                  "or ankle joint); use urdf, swing, sweep, view or map")
+            d = d.leg
+        return d
 
     @classmethod
     def leg_from_args(cls, args: argparse.Namespace, attr: str = "urdf"):
@@ -128,7 +230,7 @@ class Common:
 
         path = getattr(args, attr, None)
         if path is not None:
-            if cls.design_params(args):
+            if cls.has_design_options(args):
                 raise DesignError("design options: give either a URDF file or design options, not both")
             return load_model(path)
         return load_model(cls.design_from_args(args))
@@ -179,8 +281,8 @@ class Common:
         from exopin.dynamics.trajectory import PaperSwing, ankle_motion, swing_for
 
         swing = PaperSwing(hip_phase_deg=args.hip_phase_deg, knee_form=args.knee_form)
-        if leg is None:
-            return swing
+        if leg is None or leg.nv == 2 or not leg.joint_names or not set(leg.joint_names) <= {"hip", "knee", "ankle"}:
+            return swing  # the paper's two joints (a leg that is not exopin's is checked by require_leg)
         ankle = ankle_motion(getattr(args, "ankle_amplitude_deg", 0.0) or 0.0,
                              getattr(args, "ankle_phase_deg", 0.0) or 0.0,
                              getattr(args, "ankle_offset_deg", 0.0) or 0.0)

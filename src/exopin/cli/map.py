@@ -35,7 +35,7 @@ def parse_axis(text: str, *, label: str = "x"):
     name, spec = m.group(1).replace("-", "_"), m.group(2)
     if name not in AXIS_PARAMETERS:
         raise DesignError(f"--{label}: parameter must be one of {', '.join(AXIS_PARAMETERS)}, got {name!r}")
-    unit = PARAMETERS[name]
+    unit = PARAMETERS.get(name, "")
     one = number(unit)
 
     def value(s: str) -> float:
@@ -143,8 +143,25 @@ def run(args) -> int:
             plot = out.with_suffix(".png")
     optimum_path = out.with_name(out.stem + "_optimum.csv") if out is not None else None
     grid = omega_grid(args.omega_min, args.omega_max, args.n_omega, spacing=args.spacing)
-    base = EXOROBOWALKER.renamed(args.name) if getattr(args, "name", None) else EXOROBOWALKER
-    df = design_map(px, xs, py, ys, grid, args.metric, base=base, fixed=Common.design_params(args),
+    from exopin.leg.exo import ExoDesign
+
+    spec = Common.design_spec(args)
+    if spec["subject"] or spec["exo"] or getattr(args, "design", None):
+        # a human + exoskeleton base: the exoskeleton options and the file go into the base, the paper's
+        # parameters stay fixed parameters of the grid
+        fixed = dict(spec["leg"])
+        spec["leg"] = {k: v for k, v in fixed.items() if k in ("ankle_ratio", "ankle_je")}
+        from exopin.leg.designfile import build_design
+
+        base = build_design(spec)
+        if not isinstance(base, ExoDesign):
+            base = ExoDesign(leg=base)
+        # the axes win over the design file's values
+        fixed = {k: v for k, v in fixed.items() if k not in ("ankle_ratio", "ankle_je", px, py)}
+    else:
+        base = EXOROBOWALKER.renamed(args.name) if getattr(args, "name", None) else EXOROBOWALKER
+        fixed = Common.design_params(args)
+    df = design_map(px, xs, py, ys, grid, args.metric, base=base, fixed=fixed,
                     best=args.best, trajectory=Common.trajectory_from_args(args),
                     samples=check_samples(args.samples), derivative=args.derivative, engine=args.engine,
                     progress=False if args.quiet else None)

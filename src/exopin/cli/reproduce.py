@@ -32,7 +32,7 @@ def run(args) -> int:
     from exopin.cli import Common
 
     check_output_dir(args.output, create=False)
-    cfg = StudyConfig(base=Common.design_from_args(args), trajectory=Common.trajectory_from_args(args),
+    cfg = StudyConfig(base=Common.paper_design_from_args(args, "reproduce"), trajectory=Common.trajectory_from_args(args),
                       samples=check_samples(args.samples), omegas=omega_grid(0.1, 10.0, args.n_omega),
                       derivative=args.derivative, torque_metric=f"torque_{args.torque_stat}",
                       power_metric=f"power_{args.power_stat}", engine=args.engine)

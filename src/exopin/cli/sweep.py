@@ -34,7 +34,7 @@ def run(args) -> int:
         check_output_path(args.output)
     grid = omega_grid(args.omega_min, args.omega_max, args.n_omega, spacing=args.spacing)
     if args.urdfs:
-        if Common.design_params(args):
+        if Common.has_design_options(args):
             raise DesignError("design options: give either URDF files or design options, not both")
         items = list(args.urdfs)
     else:

@@ -302,7 +302,7 @@ class ExoDesign:
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> ExoDesign:
         """Rebuild a design from :meth:`to_dict` output."""
-        from exopin.leg.subject import SegmentFractions, SegmentTable
+        from exopin.leg.subject import TABLES, SegmentFractions, SegmentTable, builtin_table
 
         kw = dict(d)
         kw["leg"] = LegDesign.from_dict(kw["leg"])
@@ -312,8 +312,11 @@ class ExoDesign:
             s = dict(s)
             rows = s.pop("table_rows", None)
             if rows is not None:
-                s["table"] = SegmentTable(rows["name"], adult=rows["adult"],
-                                          **{seg: SegmentFractions(*rows[seg]) for seg in ("thigh", "shank", "foot")})
+                table = SegmentTable(rows["name"], adult=rows["adult"],
+                                     **{seg: SegmentFractions(*rows[seg]) for seg in ("thigh", "shank", "foot")})
+                named = s.get("table")
+                if not (named in TABLES and builtin_table(named, s.get("gyration", "transverse")) == table):
+                    s["table"] = table  # a user table: the record holds its rows
             kw["subject"] = Subject.from_dict(s)
         return cls(**kw)
 

@@ -52,8 +52,8 @@ COLUMNS = ("mass", "length", "com", "gyration")
 STATURE_RANGE = (0.5, 2.5)
 MASS_RANGE = (5.0, 200.0)
 GYRATION_COLUMNS = ("transverse", "sagittal")
-ADULT_NOTE = ("segment values scaled from an adult table ({table}); children's legs differ, "
-              "so these are approximations")
+ADULT_NOTE = ("segment values from an adult table ({table}) scaled by stature and body mass: an "
+              "approximation (children's legs are relatively lighter)")
 
 
 def _frac(value: Any, *, param: str, high: float = 1.0, allow_zero: bool = False) -> float:

@@ -152,6 +152,7 @@ def exo_xacro_args(design, *, mujoco: bool = True) -> dict[str, str]:
         "mujoco": "true" if mujoco else "false",
         "link_radius": _num(LINK_RADIUS),
         "record": json.dumps(design.to_dict(), sort_keys=True, separators=(",", ":")),
+        "note": design.note,
     }
     for role in ("hip", "knee", "ankle"):
         args[f"{role}_mode"] = design.mode(role)

@@ -1,0 +1,48 @@
+"""``exopin subject``: the segment table of a subject (thigh, shank, foot)."""
+
+from __future__ import annotations
+
+
+def add_parser(sub, common):
+    p = sub.add_parser("subject", help="segment masses, lengths, centres of mass and inertias of a subject",
+                       description="The thigh, shank and foot of a subject from stature, body mass and an "
+                                   "anthropometric table (or measured values): mass, length, centre of mass "
+                                   "from the proximal end and inertia about it for sagittal-plane rotation.")
+    g = p.add_argument_group("subject")
+    g.add_argument("--design", metavar="TOML", help="design file whose [subject] table to use")
+    g.add_argument("--subject-stature", type=common.number("m"), help="stature [m] (0.5-2.5)")
+    g.add_argument("--subject-mass", type=common.number("kg"), help="body mass [kg] (5-200)")
+    g.add_argument("--table", help="de_leva_male (default), de_leva_female, winter, or a .toml/.csv file")
+    g.add_argument("--gyration", choices=("transverse", "sagittal"),
+                   help="de Leva's radius-of-gyration column (transverse: sagittal-plane rotation, default)")
+    for seg in ("thigh", "shank", "foot"):
+        g.add_argument(f"--subject-{seg}", type=common.number("m"), help=f"measured {seg} length [m]")
+        g.add_argument(f"--subject-{seg}-mass", type=common.number("kg"), help=f"measured {seg} mass [kg]")
+    common.add_output(p, help="CSV to write (default: standard output)")
+    return p
+
+
+def run(args) -> int:
+    import sys
+
+    from exopin.exceptions import DesignError
+    from exopin.io import check_output_path, table_bytes, write_table
+    from exopin.leg.subject import Subject
+
+    from exopin.cli import Common
+
+    if args.output is not None:
+        check_output_path(args.output)
+    spec = Common.design_spec(args)["subject"]
+    for k in ("stature", "mass"):
+        if k not in spec:
+            raise DesignError(f"subject_{k}: required, e.g. --subject-stature 1.15 --subject-mass 21")
+    subject = Subject.from_dict(spec)
+    df = subject.frame()
+    if args.output is None:
+        sys.stdout.write(table_bytes(df).decode())
+    else:
+        write_table(df, args.output)
+    if subject.note:
+        print(f"exopin subject: note: {subject.note}", file=sys.stderr)
+    return 0

@@ -1,0 +1,169 @@
+"""Design files and named design parameters: one spec for the paper's leg, the subject and the exoskeleton.
+
+A design spec is a mapping with up to three tables (a TOML design file, ``--design my_device.toml``,
+has the same layout; command-line options override the file's values key by key)::
+
+    name = "child_device"
+    [leg]                     # the paper's parameters (exopin.leg.variants.PARAMETERS), plus
+    knee_mass = 1.0           # ankle_ratio, ankle_je (the ankle actuator)
+    ratio = 100
+    [subject]                 # exopin.leg.subject.Subject: stature, mass, table, gyration,
+    stature = 1.15            # lengths = {thigh = ...}, masses = {...}, ankle_height, heel
+    mass = 21
+    table = "de_leva_male"
+    [exo]                     # exopin.leg.exo.ExoDesign: body, hip, knee, ankle (joint modes),
+    ankle = "actuated"        # knee_position, ankle_position, thigh_bar, shank_bar, bar_mass,
+    knee_position = 0.3       # cuffs = [{segment, mass, position}, ...]
+    bar_mass = 0.8
+
+Without a ``[subject]`` and with every ``[exo]`` value at the paper's, :func:`build_design` gives the
+paper's :class:`~exopin.leg.design.LegDesign` (so every existing output stays byte-identical).
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from collections.abc import Mapping
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from exopin.exceptions import DesignError
+from exopin.leg.design import EXOROBOWALKER, LegDesign, check_name
+from exopin.leg.exo import Cuff, ExoDesign
+from exopin.leg.subject import Subject
+from exopin.leg.variants import PARAMETERS, apply_params
+
+LEG_KEYS = tuple(PARAMETERS) + ("ankle_ratio", "ankle_je")
+SUBJECT_KEYS = ("stature", "mass", "table", "gyration", "lengths", "masses", "ankle_height", "heel", "name")
+EXO_KEYS = ("body", "hip", "knee", "ankle", "knee_position", "ankle_position", "thigh_bar", "shank_bar",
+            "bar_mass", "cuffs")
+SECTIONS = ("name", "leg", "subject", "exo")
+
+
+def empty_spec() -> dict[str, Any]:
+    """A spec with no values."""
+    return {"name": None, "leg": {}, "subject": {}, "exo": {}}
+
+
+def check_spec(spec: Mapping[str, Any], *, where: str = "design") -> dict[str, Any]:
+    """Normalise a spec: known sections and keys only, ``None`` values dropped."""
+    out = empty_spec()
+    for key, value in spec.items():
+        if key not in SECTIONS:
+            raise DesignError(f"{where}: unknown key {key!r}; known: {', '.join(SECTIONS)}")
+        if key == "name":
+            out["name"] = value
+            continue
+        if value is None:
+            continue
+        if not isinstance(value, Mapping):
+            raise DesignError(f"{where}: [{key}] must be a table, got {value!r}")
+        known = {"leg": LEG_KEYS, "subject": SUBJECT_KEYS, "exo": EXO_KEYS}[key]
+        for k, v in value.items():
+            if k not in known:
+                raise DesignError(f"{where}: unknown key {k!r} in [{key}]; known: {', '.join(known)}")
+            if v is not None:
+                out[key][k] = v
+    return out
+
+
+def read_design_file(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Read a TOML design file into a spec.
+
+    Raises:
+        DesignError: missing file, invalid TOML, unknown section or key.
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise DesignError(f"design: file {str(p)!r} does not exist")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise DesignError(f"design: {str(p)!r} is not valid TOML: {str(e).splitlines()[0]}") from None
+    return check_spec(data, where=f"design {p.name}")
+
+
+def merge_specs(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    """``override``'s values over ``base``'s, key by key."""
+    out = check_spec(base)
+    over = check_spec(override)
+    if over["name"] is not None:
+        out["name"] = over["name"]
+    for sec in ("leg", "subject", "exo"):
+        out[sec].update(over[sec])
+    return out
+
+
+def _leg(base: LegDesign, p: Mapping[str, Any]) -> LegDesign:
+    params = {k: v for k, v in p.items() if k in PARAMETERS}
+    d = apply_params(base, params)
+    if "ankle_ratio" in p or "ankle_je" in p:
+        a = d.ankle
+        if "ankle_ratio" in p:
+            a = replace(a, ratio=p["ankle_ratio"], je=None)
+        if "ankle_je" in p:
+            a = replace(a, je=p["ankle_je"])
+        d = replace(d, ankle=a)
+    return d
+
+
+def build_design(spec: Mapping[str, Any], base: LegDesign = EXOROBOWALKER) -> LegDesign | ExoDesign:
+    """The design a spec describes: a LegDesign for the paper's leg, else an ExoDesign.
+
+    Raises:
+        DesignError: for any value out of range (one line naming the parameter).
+    """
+    s = check_spec(spec)
+    leg = _leg(base, s["leg"])
+    if s["name"] is not None:
+        leg = leg.renamed(check_name(str(s["name"])))
+    subject = None
+    if s["subject"]:
+        sub = dict(s["subject"])
+        for k in ("stature", "mass"):
+            if k not in sub:
+                raise DesignError(f"subject_{k}: required with a subject (give both stature and body mass)")
+        subject = Subject.from_dict(sub)
+    e = dict(s["exo"])
+    kw: dict[str, Any] = {}
+    for role in ("hip", "knee", "ankle"):
+        if role in e:
+            kw[f"{role}_joint"] = e[role]
+    for k in ("body", "knee_position", "ankle_position", "thigh_bar", "shank_bar"):
+        if k in e:
+            kw[k] = e[k]
+    if "bar_mass" in e:
+        kw.setdefault("thigh_bar", e["bar_mass"])
+        kw.setdefault("shank_bar", e["bar_mass"])
+    if "cuffs" in e:
+        cuffs = e["cuffs"]
+        if not isinstance(cuffs, (list, tuple)):
+            raise DesignError(f"cuffs: must be a list of {{segment, mass, position}}, got {cuffs!r}")
+        out = []
+        for c in cuffs:
+            if isinstance(c, Cuff):
+                out.append(c)
+            elif isinstance(c, Mapping):
+                unknown = sorted(set(c) - {"segment", "mass", "position"})
+                if unknown:
+                    raise DesignError(f"cuffs: unknown key {unknown[0]!r}; known: segment, mass, position")
+                out.append(Cuff(**c))
+            else:
+                raise DesignError(f"cuffs: each cuff must be a table {{segment, mass, position}}, got {c!r}")
+        kw["cuffs"] = tuple(out)
+    design = ExoDesign(leg=leg, subject=subject, **kw)
+    return design.leg if design.is_paper and subject is None else design
+
+
+def parse_cuff(text: str) -> Cuff:
+    """``SEGMENT:MASS:POSITION`` (e.g. ``thigh:0.2:0.5``) as a :class:`~exopin.leg.exo.Cuff`."""
+    parts = text.split(":")
+    if len(parts) != 3:
+        raise DesignError(f"cuff: must be SEGMENT:MASS:POSITION (e.g. thigh:0.2:0.5), got {text!r}")
+    try:
+        mass, pos = float(parts[1]), float(parts[2])
+    except ValueError:
+        raise DesignError(f"cuff: mass and position must be numbers, got {text!r}") from None
+    return Cuff(parts[0], mass, pos)
