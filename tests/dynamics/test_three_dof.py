@@ -18,7 +18,6 @@ on the same URDF must equal it to 1e-9 relative, with and without the human.
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 import pytest
 
 from conftest import random_design

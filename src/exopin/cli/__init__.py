@@ -18,8 +18,8 @@ import warnings
 
 from exopin.exceptions import ExopinError, ExopinWarning
 
-COMMANDS = ("urdf", "variants", "swing", "sweep", "reproduce", "view", "map", "validate",
-            "freeswing", "select", "identify", "subject")
+COMMANDS = ("urdf", "mjcf", "variants", "swing", "sweep", "reproduce", "view", "map", "validate",
+            "freeswing", "select", "identify", "explore", "subject")
 
 _UNIT_SCALE = {
     "m": {"m": 1.0, "cm": 0.01, "mm": 0.001},
@@ -70,7 +70,13 @@ class Parser(argparse.ArgumentParser):
 
 
 class Common:
-    """Options and helpers shared by the commands."""
+    """Options and helpers shared by the commands.
+
+    A class used as a namespace on purpose: it is the one object handed to every
+    command's ``add_parser(sub, common)``, so a command's module needs no import of
+    this package (no import cycle, and each command's options are built only when it is
+    the one named). Every member is a static or class method; nothing is instantiated.
+    """
 
     number = staticmethod(number)
 
@@ -226,14 +232,14 @@ class Common:
     def leg_from_args(cls, args: argparse.Namespace, attr: str = "urdf"):
         """A LegModel from the URDF positional, or from the design options."""
         from exopin.exceptions import DesignError
-        from exopin.leg.model import load_model
+        from exopin.leg.model import as_leg
 
         path = getattr(args, attr, None)
         if path is not None:
             if cls.has_design_options(args):
                 raise DesignError("design options: give either a URDF file or design options, not both")
-            return load_model(path)
-        return load_model(cls.design_from_args(args))
+            return as_leg(path)
+        return as_leg(cls.design_from_args(args))
 
     @staticmethod
     def add_trajectory_options(p: argparse.ArgumentParser) -> None:
