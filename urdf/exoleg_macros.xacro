@@ -66,21 +66,21 @@
         </inertial>
       </xacro:if>
       <xacro:if value="${p['vis'] == 'cylinder'}">
-        <visual name="${p['name']}">
+        <visual name="${p['vname']}">
           <origin xyz="${p['vx']} 0 ${p['vz']}" rpy="${p['vrpy']}"/>
           <geometry><cylinder radius="${p['size'].split()[0]}" length="${p['size'].split()[1]}"/></geometry>
           <material name="${p['material']}"/>
         </visual>
       </xacro:if>
       <xacro:if value="${p['vis'] == 'box'}">
-        <visual name="${p['name']}">
+        <visual name="${p['vname']}">
           <origin xyz="${p['vx']} 0 ${p['vz']}" rpy="${p['vrpy']}"/>
           <geometry><box size="${p['size']}"/></geometry>
           <material name="${p['material']}"/>
         </visual>
       </xacro:if>
       <xacro:if value="${p['vis'] == 'sphere'}">
-        <visual name="${p['name']}">
+        <visual name="${p['vname']}">
           <origin xyz="${p['vx']} 0 ${p['vz']}" rpy="${p['vrpy']}"/>
           <geometry><sphere radius="${p['size']}"/></geometry>
           <material name="${p['material']}"/>

@@ -64,10 +64,10 @@ def _check_options(args) -> None:
         raise DesignError(f"label: {len(args.label)} labels for {1 + len(args.compare)} designs")
 
 
-def _samples(args):
+def _samples(args, leg=None):
     from exopin.cli import Common
 
-    return Common.samples_from_args(args)
+    return Common.samples_from_args(args, leg)
 
 
 def swings_from_args(args):
@@ -78,8 +78,9 @@ def swings_from_args(args):
     from exopin.cli import Common
 
     legs = [Common.leg_from_args(args)] + [as_leg(path) for path in args.compare]
-    samples = _samples(args)
-    return [LegSwing.compute(leg, samples, torque=args.torque, label=args.label[i] if i < len(args.label) else None)
+    # each leg driven through its own joints (a 3-DoF leg: the swing with the ankle motion of the options)
+    return [LegSwing.compute(leg, _samples(args, leg), torque=args.torque,
+                             label=args.label[i] if i < len(args.label) else None)
             for i, leg in enumerate(legs)]
 
 

@@ -229,16 +229,17 @@ class ExoDesign:
 
     # -- parts ------------------------------------------------------------------------
     def parts(self) -> tuple[Part, ...]:
-        """Every part with mass, in URDF order (exo parts first per segment, then the human)."""
+        """Every part, in URDF order (exo parts first per segment, then the human); a massless bar is a
+        part of mass 0 (drawn, no inertial)."""
         out: list[Part] = []
         l1, l2 = self.leg.thigh, self.leg.shank
         if self.has_exo:
             out.append(Part("exo_hip_actuator", "pelvis", self.leg.hip.mass, 0.0, 0.0))
             for seg, rho, length in (("thigh", self.thigh_bar, l1), ("shank", self.shank_bar, l2)):
-                if rho > 0:
-                    m = rho * length
-                    i = m * length * length / 12.0
-                    out.append(Part(f"exo_{seg}_bar", seg, m, 0.0, -length / 2.0, i, i, 0.0, "rod", length))
+                # the bar is always drawn; with rho = 0 (the paper's massless link) it has no mass
+                m = rho * length
+                i = m * length * length / 12.0
+                out.append(Part(f"exo_{seg}_bar", seg, m, 0.0, -length / 2.0, i, i, 0.0, "rod", length))
                 if seg == "thigh":
                     out.append(Part("exo_knee_actuator", "thigh", self.leg.knee.mass, 0.0,
                                     -self.knee_position * l1))

@@ -119,11 +119,13 @@ def _part_visual(part, design) -> dict[str, str]:
     from exopin.leg.exo import Part
 
     p: Part = part
-    vis = {"vis": "none", "size": "", "vx": "0.0", "vz": "0.0", "vrpy": "0 0 0", "material": "frame"}
+    vis = {"vis": "none", "size": "", "vx": "0.0", "vz": "0.0", "vrpy": "0 0 0", "material": "frame",
+           "vname": p.name}
     if p.name.endswith("_actuator"):
         role = p.name[len("exo_"):-len("_actuator")]
         r, w = housing_size(p.mass)
-        vis.update(vis="cylinder", size=f"{_num(r)} {_num(w)}", vz=_num(p.z), vrpy=f"{_num(math.pi / 2)} 0 0",
+        # the visual is named <joint>_actuator, as in the paper's template: the viewer colours it by load
+        vis.update(vis="cylinder", vname=f"{role}_actuator", size=f"{_num(r)} {_num(w)}", vz=_num(p.z), vrpy=f"{_num(math.pi / 2)} 0 0",
                    material="actuator" if role != "hip" or design.hip_joint == "actuated" else "frame")
     elif p.kind == "rod" or p.name.endswith("_bar"):
         vis.update(vis="cylinder", size=f"{_num(LINK_RADIUS)} {_num(p.length)}", vz=_num(p.z))
