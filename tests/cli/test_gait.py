@@ -87,11 +87,14 @@ def test_recorded_gait_file(tmp_path, capsys):
     p = tmp_path / "rec.csv"
     pd.DataFrame({"percent": x, "hip_deg": 10 + 25 * np.cos(w), "knee_deg": 30 - 28 * np.cos(w - 0.8)}).to_csv(p, index=False)
     out = tmp_path / "r"
-    code, _, err = run(capsys, "gait", "--gait-file", str(p), "--cadence", "140", "--subject-mass", "21",
-                       "--samples", "40", "-q", "-o", str(out))
+    code, _, err = run(capsys, "gait", "--gait-file", str(p), "--cadence", "140", "--subject-stature", "1.15",
+                       "--subject-mass", "21", "--samples", "40", "-q", "-o", str(out))
     assert code == 0, err
     s = pd.read_csv(out / "summary.csv")
     assert np.allclose(s["stride_period"], 120 / 140) and set(s["speed"]) == {"rec.csv"}
+    # a recording without an ankle angle: the device's ankle is locked (hip and knee only), and said so
+    assert set(s["joint"]) == {"hip", "knee"}
+    assert "ankle none" in (out / "report.md").read_text()
 
 
 @pytest.mark.parametrize("extra, match", [
@@ -139,7 +142,7 @@ def _bad_files(tmp_path):
 def test_bad_gait_files(tmp_path, capsys, case):
     p, match = _bad_files(tmp_path)[case]
     out = tmp_path / "bad"
-    code, _, err = run(capsys, "gait", "--gait-file", str(p), "--stride-time", "1", "--subject-mass", "21", "-q",
+    code, _, err = run(capsys, "gait", "--gait-file", str(p), "--stride-time", "1", "--subject-stature", "1.15", "--subject-mass", "21", "-q",
                        "-o", str(out))
     assert code == 1 and err.count("\n") == 1 and match in err, err
     assert not out.exists()
@@ -193,11 +196,11 @@ def test_vary_knee_position_on_the_child_in_the_device(tmp_path, capsys):
 
 def test_view_plays_a_gait_cycle(tmp_path, capsys):
     page = tmp_path / "gait.html"
-    code, _, err = run(capsys, "view", "--gait", "free", "--subject-stature", "1.15", "--samples", "32",
-                       "-o", str(page))
+    code, _, err = run(capsys, "view", "--gait", "free", "--subject-stature", "1.15", "--subject-mass", "21",
+                       "--ankle", "actuated", "--samples", "32", "-o", str(page))
     assert code == 0, err
     assert page.stat().st_size > 10_000 and b"<html" in page.read_bytes()[:2000].lower()
-    code, _, err = run(capsys, "view", "--gait", "free", "--subject-stature", "1.15", "--omega", "4",
+    code, _, err = run(capsys, "view", "--gait", "free", "--stride-time", "0.9", "--omega", "4",
                        "-o", str(tmp_path / "x.html"))
     assert code == 1 and "either" in err and not (tmp_path / "x.html").exists()
 

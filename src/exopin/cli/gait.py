@@ -22,8 +22,6 @@ def add_parser(sub, common):
     g.add_argument("--side", choices=("left", "right"), default="left", help="side of a C3D (left)")
     g.add_argument("--strides", choices=("mean", "each"), default="mean",
                    help="a recording's strides averaged (mean) or each on its own")
-    g.add_argument("--subject-stature", type=common.number("m"), help="child's stature [m] (Hof scaling)")
-    g.add_argument("--subject-mass", type=common.number("kg"), help="child's body mass [kg] (walking moments)")
     g.add_argument("--leg-length", type=common.number("m"),
                    help="leg length [m] (default: 0.530 x stature: thigh + shank + ankle height)")
     g.add_argument("--stride-time", type=common.number("s"), help="stride period [s] (instead of Hof scaling)")
@@ -40,7 +38,6 @@ def add_parser(sub, common):
     g.add_argument("--vary", help="sweep one design parameter: NAME=LO:STEP:HI or NAME=V1,V2,... "
                                   "(e.g. ratio=30,50,100,160)")
     p.add_argument("-o", "--output", required=True, metavar="OUTDIR", help="folder to write into")
-    add_exo_options(p)
     common.add_quiet(p)
     return p
 
@@ -54,18 +51,26 @@ def run(args) -> int:
     check_assist(args.assist)
     speeds = parse_speeds(args.speed)
     vary = parse_vary(args.vary) if args.vary else None
-    make_legs = legs_builder(args)
-    legs = make_legs(None, None)
-    recorded = None
+    recorded, ankle_default = None, "actuated"
     if args.gait_file:
         from exopin.gait.recorded import read_gait
 
         recorded = read_gait(args.gait_file, angle_unit=args.angle_unit, side=args.side,
-                             hip_reference=args.hip_reference, stride_time=args.stride_time,
-                             joints=("hip", "knee", "ankle") if legs_nv(legs) == 3 else ("hip", "knee"))
+                             hip_reference=args.hip_reference, stride_time=args.stride_time)
+        if "ankle" not in recorded.joints:
+            ankle_default = "none"  # a recording without an ankle angle: the device's ankle locked
+    make_legs = legs_builder(args, ankle_default)
+    legs = make_legs(None, None)
+    if recorded is not None and legs_nv(legs) == 2 and len(recorded.joints) == 3:
+        from dataclasses import replace
+
+        recorded = replace(recorded, joints=recorded.joints[:2],
+                           strides=tuple(replace(st, angles_deg=st.angles_deg[:, :2]) for st in recorded.strides))
     progress = False if args.quiet else None
     study = gait_study(legs, speeds=speeds, recorded=recorded, average=args.strides == "mean",
-                       stature=args.subject_stature, body_mass=args.subject_mass, leg_length=args.leg_length,
+                       stature=legs.stature if legs.stature is not None else args.subject_stature,
+                       body_mass=legs.body_mass if legs.body_mass is not None else args.subject_mass,
+                       leg_length=args.leg_length,
                        stride_time=args.stride_time, cadence=args.cadence, harmonics=args.harmonics,
                        hip_reference=args.hip_reference, assist=args.assist, samples=args.samples,
                        derivative=args.derivative, progress=progress)
@@ -89,57 +94,29 @@ def legs_nv(legs) -> int:
     return as_leg(legs.exo).nv
 
 
-EXO_PARAMS = ("knee_position", "ankle_position", "thigh_bar", "shank_bar", "ankle_ratio")
-"""Design parameters of the human + exoskeleton leg (exopin.leg.exo) that --vary accepts besides the paper's."""
+VARY_EXO = ("knee_position", "ankle_position", "thigh_bar", "shank_bar", "bar_mass")
+"""Parameters of the human + exoskeleton leg (``[exo]`` of a design file) that --vary accepts besides the
+``[leg]`` ones (the paper's, ankle_ratio, ankle_je)."""
 
 
-def _exo_available() -> bool:
-    import importlib.util
-
-    return importlib.util.find_spec("exopin.leg.exo") is not None
-
-
-def add_exo_options(p) -> None:
-    """Options of the human + exoskeleton leg, unless the design options already have them."""
-    have = p._option_string_actions
-    g = p.add_argument_group("the child in the device (exopin.leg.exo; needs --subject-stature and --subject-mass)")
-    from exopin.cli import number
-
-    if "--ankle-joint" not in have:
-        g.add_argument("--ankle-joint", choices=("actuated", "passive", "none"), default="actuated",
-                       help="the device's ankle: actuated (default), passive (free) or none (locked, 2 joints)")
-    if "--ankle-ratio" not in have:
-        g.add_argument("--ankle-ratio", type=number(), help="gear ratio of the device's ankle actuator (the design's, "
-                                                           "160; --ratio sets hip and knee only)")
-    if "--knee-position" not in have:
-        g.add_argument("--knee-position", type=number(), help="knee actuator along the thigh from the hip, 0...1 (1)")
-    if "--ankle-position" not in have:
-        g.add_argument("--ankle-position", type=number(), help="ankle actuator along the shank from the knee, 0...1 (1)")
-    if "--thigh-bar" not in have:
-        g.add_argument("--thigh-bar", type=number(), help="thigh bar mass per length [kg/m] (0)")
-    if "--shank-bar" not in have:
-        g.add_argument("--shank-bar", type=number(), help="shank bar mass per length [kg/m] (0)")
-    if "--segment-table" not in have:
-        g.add_argument("--segment-table", default="de_leva_male",
-                       help="segment table: de_leva_male (default), de_leva_female, winter, or a TOML/CSV file")
-
-
-def legs_builder(args):
+def legs_builder(args, ankle_default: str = "actuated"):
     """``make_legs(param, value)``: the models of the design the options describe, one parameter changed.
 
-    With the child's stature and mass (and exopin.leg.exo available) the leg is the human + exoskeleton
-    leg: interaction on the device alone, in-air on device + child; otherwise the paper's leg.
+    With a subject (``--subject-stature``, ``--subject-mass`` or a design file) the leg is the child's leg
+    in the device: interaction on the device alone, in-air on device + child, the device's ankle actuated
+    unless ``--ankle`` says otherwise; else the paper's leg (in-air = interaction).
     """
     from exopin.cli import Common
     from exopin.exceptions import DesignError
     from exopin.gait.study import GaitLegs
-    from exopin.leg.model import load_model
-    from exopin.leg.variants import PARAMETERS, apply_params
+    from exopin.leg.designfile import LEG_KEYS, build_design
+    from exopin.leg.exo import ExoDesign
+    from exopin.leg.model import as_leg
 
     if args.urdf is not None:
-        if Common.design_params(args):
+        if Common.has_design_options(args):
             raise DesignError("design options: give either a URDF file or design options, not both")
-        leg = load_model(args.urdf)
+        leg = as_leg(args.urdf)
 
         def from_urdf(param, value):
             if param is not None:
@@ -147,51 +124,30 @@ def legs_builder(args):
             return GaitLegs(leg, None, leg.name, ("a URDF file: the interaction and in-air torques are its own "
                                                   "model's (no separate human segments)",))
         return from_urdf
-    base = Common.design_from_args(args)
-    human = args.subject_stature is not None and args.subject_mass is not None and _exo_available()
-    known = tuple(PARAMETERS) + (EXO_PARAMS if human else ())
-
-    def check(param):
-        if param is not None and param not in known:
-            raise DesignError(f"vary: {param!r} is not a design parameter; known: {', '.join(known)}")
-
-    if not human:
-        def make(param, value):
-            check(param)
-            d = base if param is None else apply_params(base, {param: value})
-            return GaitLegs(load_model(d), None, d.name,
-                            ("the paper's leg (no human segments; give --subject-stature and --subject-mass for the "
-                             "child's leg in the device)",))
-        return make
-
-    from exopin.leg.exo import ExoDesign
-    from exopin.leg.subject import Subject
-
-    subject = Subject(stature=args.subject_stature, mass=args.subject_mass, table=args.segment_table, name="child")
-    exo_kw = {k: getattr(args, k) for k in EXO_PARAMS if getattr(args, k, None) is not None}
-    ankle = getattr(args, "ankle_joint", None) or "actuated"
+    spec = Common.design_spec(args)
+    given_ankle = "ankle" in spec["exo"]
+    if spec["subject"] and not given_ankle:
+        spec["exo"]["ankle"] = ankle_default  # the gait moves the ankle: actuated unless a recording has none
+    build_design(spec)  # check the options before any work (the adult-table note goes into the report)
+    known = tuple(LEG_KEYS) + VARY_EXO
 
     def make(param, value):
-        from dataclasses import replace
-
-        check(param)
-        leg, kw = base, dict(exo_kw)
-        if param in EXO_PARAMS:
-            kw[param] = value
-        elif param is not None:
-            leg = apply_params(base, {param: value})
-        n_ankle = kw.pop("ankle_ratio", None)
-        if n_ankle is not None:
-            from exopin.checks import check_number
-
-            n_ankle = check_number(n_ankle, param="ankle_ratio", unit="", low=0.0, high=10000.0, error=DesignError)
-            leg = replace(leg, ankle=replace(leg.ankle, ratio=n_ankle, je=None))
-        d = ExoDesign(leg=leg, subject=subject, body="both", ankle_joint=ankle, **kw)
-        notes = [n for n in (d.note,) if n]
-        notes.append(f"the device on the child: joints {', '.join(d.joint_names)} (ankle {ankle}); thigh "
-                     f"{d.leg.thigh:.3g} m and shank {d.leg.shank:.3g} m (the child's); knee actuator at "
-                     f"{d.knee_position:g} of the thigh, ankle actuator at {d.ankle_position:g} of the shank; "
-                     f"in-air: device + the child's thigh, shank and foot ({subject.segment_table.name})")
-        legs = GaitLegs(load_model(d.with_(body="exo")), load_model(d), d.name, tuple(notes), subject.leg_length)
-        return legs
+        sp = {k: (dict(v) if isinstance(v, dict) else v) for k, v in spec.items()}
+        if param is not None:
+            if param not in known:
+                raise DesignError(f"vary: {param!r} is not a design parameter; known: {', '.join(known)}")
+            sp["exo" if param in VARY_EXO else "leg"][param] = value
+        d = build_design(sp)
+        if isinstance(d, ExoDesign) and d.subject is not None:
+            notes = [n for n in (d.note,) if n]
+            notes.append(f"the device on the child: joints {', '.join(d.joint_names)} (ankle {d.ankle_joint}"
+                         f"{'' if given_ankle else ', the gait default'}); thigh "
+                         f"{d.leg.thigh:.3g} m and shank {d.leg.shank:.3g} m (the child's); knee actuator at "
+                         f"{d.knee_position:g} of the thigh, ankle actuator at {d.ankle_position:g} of the shank; "
+                         f"in-air: device + the child's thigh, shank and foot ({d.subject.segment_table.name})")
+            return GaitLegs(as_leg(d.with_(body="exo")), as_leg(d.with_(body="both")), d.name, tuple(notes),
+                            d.subject.leg_length, d.subject.stature, d.subject.mass)
+        return GaitLegs(as_leg(d), None, d.name,
+                        ("the device without the child's segments (give --subject-stature and --subject-mass for "
+                         "the child's leg in the device)",))
     return make

@@ -85,8 +85,14 @@ def _samples(args, leg=None):
         joints = ("hip", "knee", "ankle") if ("ankle" in names or (leg is not None and leg.nv == 3)) else ("hip", "knee")
         traj = normative_trajectory(speed, joints=joints, stature=getattr(args, "subject_stature", None),
                                     stride_time=args.stride_time)
-        return traj.sample(n=args.samples, derivative=args.derivative)
-    return Common.samples_from_args(args)
+        s = traj.sample(n=args.samples, derivative=args.derivative)
+        if leg is not None and set(leg.joint_names) <= set(joints) and len(leg.joint_names) == leg.nv:
+            from exopin.dynamics.trajectory import Samples
+
+            idx = [joints.index(n) for n in leg.joint_names]  # the leg's joints, by name
+            s = Samples(s.omega, s.t, s.q[:, idx], s.qd[:, idx], s.qdd[:, idx])
+        return s
+    return Common.samples_from_args(args, leg)
 
 
 def swings_from_args(args):
@@ -97,8 +103,9 @@ def swings_from_args(args):
     from exopin.cli import Common
 
     legs = [Common.leg_from_args(args)] + [as_leg(path) for path in args.compare]
-    samples = _samples(args, legs[0])
-    return [LegSwing.compute(leg, samples, torque=args.torque, label=args.label[i] if i < len(args.label) else None)
+    # each leg driven through its own joints (a 3-DoF leg: the swing with the ankle motion of the options)
+    return [LegSwing.compute(leg, _samples(args, leg), torque=args.torque,
+                             label=args.label[i] if i < len(args.label) else None)
             for i, leg in enumerate(legs)]
 
 

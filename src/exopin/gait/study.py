@@ -43,6 +43,9 @@ class GaitLegs:
     notes: tuple[str, ...] = ()
     leg_length: float | None = None
     """The child's leg length of the model's segments [m] (used by Hof scaling unless given), or None."""
+    stature: float | None = None
+    body_mass: float | None = None
+    """The model's subject (stature [m], body mass [kg]), or None."""
 
 
 def parse_speeds(text: str | float | Sequence) -> tuple:
