@@ -48,6 +48,9 @@ ALLOWED = {
     },
     "06_gait.ipynb": {
         "exopin.leg.design": {"EXOROBOWALKER"},
+        "exopin.leg.exo": {"ExoDesign"},
+        "exopin.leg.model": {"load_model"},
+        "exopin.leg.subject": {"child"},
         "exopin.gait": {"gait_speeds", "normative_gait", "normative_trajectory"},
         "exopin.gait.torques": {"gait_torques"},
     },
