@@ -216,3 +216,21 @@ def test_gait_samples_drive_the_viewer_swing():
     sw = LegSwing.compute(load_model(EXOROBOWALKER), s)
     t, q, _ = sw.keys()
     assert t[-1] == pytest.approx(tr.period.period) and np.allclose(q[-1], q[0])
+
+
+def test_urdf_with_the_child_stature_and_mass(tmp_path, capsys):
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.leg.urdf import write_urdf
+
+    urdf = tmp_path / "leg.urdf"
+    write_urdf(EXOROBOWALKER.with_ratio(80), urdf)
+    out = tmp_path / "u"
+    code, _, err = run(capsys, "gait", str(urdf), *ARGS, "--samples", "40", "-o", str(out))
+    assert code == 0, err
+    s = pd.read_csv(out / "summary.csv")
+    assert set(s["joint"]) == {"hip", "knee"}
+    w = s[s.kind == "walking"]["torque_peak"].to_numpy()
+    i = s[s.kind == "interaction"]["torque_peak"].to_numpy()
+    assert not np.allclose(w, i)  # the body mass reached the walking moments
+    code, _, err = run(capsys, "gait", str(urdf), *ARGS, "--ratio", "50", "-o", str(tmp_path / "v"))
+    assert code == 1 and "URDF" in err and not (tmp_path / "v").exists()

@@ -114,15 +114,20 @@ def legs_builder(args, ankle_default: str = "actuated"):
     from exopin.leg.model import as_leg
 
     if args.urdf is not None:
-        if Common.has_design_options(args):
-            raise DesignError("design options: give either a URDF file or design options, not both")
+        # with a URDF, the child's stature and mass set the stride and the walking moments only
+        sp = Common.design_spec(args)
+        if (Common.design_params(args) or getattr(args, "design", None) or sp["leg"] or sp["exo"]
+                or set(sp["subject"]) - {"stature", "mass"}):
+            raise DesignError("design options: give either a URDF file or design options, not both "
+                              "(with a URDF only --subject-stature and --subject-mass)")
         leg = as_leg(args.urdf)
 
         def from_urdf(param, value):
             if param is not None:
                 raise DesignError("vary: a URDF file has no design parameters to vary; use the design options")
             return GaitLegs(leg, None, leg.name, ("a URDF file: the interaction and in-air torques are its own "
-                                                  "model's (no separate human segments)",))
+                                                  "model's (no separate human segments)",),
+                            None, sp["subject"].get("stature"), sp["subject"].get("mass"))
         return from_urdf
     spec = Common.design_spec(args)
     given_ankle = "ankle" in spec["exo"]
