@@ -168,7 +168,8 @@ def run_parallel(designs, w, n, budget):
     """(b) rneaInParallel, one ModelPool per design (exopin.dynamics.parallel)."""
     from exopin.dynamics import kinematic_model
     from exopin.analysis.metrics import METRICS
-    from exopin.dynamics.parallel import ParallelRNEA, default_threads, period_metrics_parallel
+    from exopin.dynamics import default_threads
+    from exopin.dynamics.parallel import ParallelRNEA, period_metrics_parallel
     from exopin.dynamics.trajectory import PaperSwing
 
     phase = PaperSwing().phase_samples(n, "analytic")

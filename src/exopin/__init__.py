@@ -14,8 +14,7 @@ reports (:mod:`exopin.paper`) and the viewer (:mod:`exopin.viewer`).
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from exopin.lazy import exports
 
 __version__ = "0.2.0"
 
@@ -47,14 +46,4 @@ _PUBLIC = {
 __all__ = sorted(_PUBLIC) + ["__version__"]
 
 
-def __getattr__(name: str) -> Any:
-    module = _PUBLIC.get(name)
-    if module is None:
-        raise AttributeError(f"module 'exopin' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_PUBLIC))
+__getattr__, __dir__ = exports(__name__, _PUBLIC, globals())

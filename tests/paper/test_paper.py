@@ -218,6 +218,7 @@ def test_claims_are_read_off_the_csv_curves(full):
     assert claims.loc["fig8-heavier-knee-torque", "ours"] == f"{lo:.2f} - {hi:.2f} rad/s"
 
 
+@pytest.mark.slow
 def test_claims_follow_the_assumed_masses(quick):
     """Another assumed knee mass, ``StudyConfig(base=...with_masses(knee=2))``, changes 'ours'."""
     a, _ = quick
@@ -361,6 +362,7 @@ def _assert_complete(folder: Path, reference: dict[str, bytes]) -> None:
             assert imread(folder / name).ndim == 3
 
 
+@pytest.mark.slow
 def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_path, monkeypatch):
     from exopin.paper import plot
 
@@ -412,6 +414,7 @@ def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_p
 
 # -- (f) determinism ---------------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_two_runs_are_byte_identical(quick, exopin_exe):
     a, b = quick
     fa, fb = files(a), files(b)
@@ -429,6 +432,7 @@ def test_two_runs_are_byte_identical(quick, exopin_exe):
     assert {n: (b / n).stat().st_mtime_ns for n in stamps} == stamps
 
 
+@pytest.mark.slow
 def test_a_changed_statistic_redraws_the_figures(quick, exopin_exe, tmp_path):
     """A rerun with another panel statistic must not keep the old figures (the CSVs do not change)."""
     import shutil

@@ -439,6 +439,7 @@ def test_server_accepts_only_loopback_hosts():
         viz.MeshcatServer("0.0.0.0")
 
 
+@pytest.mark.slow
 def test_cli_serve_prints_the_url_and_leaves_nothing_behind():
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in (str(SRC), os.environ.get("PYTHONPATH")) if p))
     proc = subprocess.Popen([sys.executable, "-c", "import sys; from exopin.cli import main; sys.exit(main())",
@@ -464,6 +465,7 @@ def test_cli_serve_prints_the_url_and_leaves_nothing_behind():
     assert not any(_alive(p) for p in servers)
 
 
+@pytest.mark.slow
 def test_cli_serve_duration_ends_by_itself():
     r = _cli("view", "--omega", "4", "--samples", "16", "--serve", "--duration", "0.5")
     assert r.returncode == 0, r.stderr

@@ -31,6 +31,7 @@ from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.exceptions import DesignError, ExopinWarning, ParameterError, TrajectoryError
 from exopin.analysis.metrics import METRICS
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES
+from exopin.lazy import exports
 from exopin.leg.variants import PARAMETERS, apply_params
 
 AXIS_PARAMETERS = tuple(k for k, unit in PARAMETERS.items() if unit != "bool")
@@ -253,15 +254,8 @@ def design_map_frame_summary(df: pd.DataFrame) -> str:
 
 _MOVED = {name: "exopin.plots.designmap" for name in ("draw_design_map", "plot_design_map", "LABELS",
                                                       "SAVE_METADATA", "PLOT_FORMATS")}
-
-
-def __getattr__(name: str):
-    """The map's figures moved to :mod:`exopin.plots.designmap`; the old names still load."""
-    if name in _MOVED:
-        import importlib
-
-        return getattr(importlib.import_module(_MOVED[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+"""The map's figures moved to :mod:`exopin.plots.designmap`; the old names still load from here."""
+__getattr__, _ = exports(__name__, _MOVED, {})
 
 
 __all__ = ["AXIS_PARAMETERS", "MAX_CELLS", "build_designs", "check_axis", "design_map", "map_columns",

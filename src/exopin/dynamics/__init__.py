@@ -13,8 +13,7 @@ The folder's public API (what other folders and tools import; names load on firs
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from exopin.lazy import exports
 
 _PUBLIC = {
     "kinematic_model": "exopin.dynamics.regressor", "design_params": "exopin.dynamics.regressor",
@@ -28,14 +27,4 @@ _PUBLIC = {
 __all__ = sorted(_PUBLIC)
 
 
-def __getattr__(name: str) -> Any:
-    module = _PUBLIC.get(name)
-    if module is None:
-        raise AttributeError(f"module 'exopin.dynamics' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_PUBLIC))
+__getattr__, __dir__ = exports(__name__, _PUBLIC, globals())

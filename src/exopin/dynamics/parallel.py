@@ -32,7 +32,7 @@ from exopin.leg.friction import friction_torque
 from exopin.analysis.metrics import METRICS, period_metrics
 from exopin.leg.model import LegModel
 from exopin.dynamics.trajectory import PhaseSamples
-from exopin.dynamics.threads import check_threads, default_threads  # noqa: F401  (public here too)
+from exopin.dynamics.threads import check_threads, default_threads
 
 MAX_BATCH = 1 << 16
 """Largest number of samples (columns) passed to one ``rneaInParallel`` call."""
@@ -128,3 +128,6 @@ def evaluate_models(legs, phase: PhaseSamples, omegas, *, nthreads: int | None =
         if progress is not None:
             progress(1)
     return out
+
+
+__all__ = ["MAX_BATCH", "ParallelRNEA", "check_threads", "default_threads", "evaluate_models", "period_metrics_parallel"]

@@ -16,7 +16,6 @@ import os
 from dataclasses import replace
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import pandas as pd
 from tqdm.auto import tqdm
 
@@ -126,7 +125,6 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
             fig = draw(data, cfg)
             atomic_write(png_path, figure_bytes(fig, "png"))
             atomic_write(svg_path, figure_bytes(fig, "svg"))
-            plt.close(fig)
         _write_if_changed(csv_path, csv)
         manifest[spec.key] = digest
         atomic_write(folder / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
@@ -160,7 +158,6 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
 
         section = freeswing_report_section(base=cfg.base, transparency=False)
         _write_if_changed(folder / "freeswing.png", figure_bytes(section.figure, "png"))
-        plt.close(section.figure)
         for name, df in section.tables.items():
             _write_if_changed(folder / f"freeswing_{name}.csv", table_bytes(df))
         blocks += [rp.Block("markdown", section.markdown),

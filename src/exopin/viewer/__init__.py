@@ -12,8 +12,7 @@ Every public name is here (loaded on first use): ``from exopin import viewer as 
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from exopin.lazy import exports
 
 _SCENE = ("LegSwing", "DesignNodes", "SwingScene", "LOAD_STOPS", "DEFAULT_FPS", "ROOT", "visual_names",
           "actuator_geometries", "load_fraction", "load_color", "label_png", "add_swing", "swing_html",
@@ -27,14 +26,4 @@ _PUBLIC = {**{n: "exopin.viewer.scene" for n in _SCENE}, **{n: "exopin.viewer.st
 __all__ = sorted(_PUBLIC)
 
 
-def __getattr__(name: str) -> Any:
-    module = _PUBLIC.get(name)
-    if module is None:
-        raise AttributeError(f"module 'exopin.viewer' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_PUBLIC))
+__getattr__, __dir__ = exports(__name__, _PUBLIC, globals())

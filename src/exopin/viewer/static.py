@@ -88,7 +88,7 @@ _PAGE = """<!DOCTYPE html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
-<meta name="generator" content="exopin.viewer.scene (meshcat static_html)">
+<meta name="generator" content="exopin.viewer.static (meshcat static_html)">
 <title>{title}</title>
 <style>
 body {{ margin: 0; }}
