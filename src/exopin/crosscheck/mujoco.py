@@ -79,7 +79,7 @@ from exopin.crosscheck.compare import (  # noqa: F401  (re-exported: the former 
     relative_difference,
 )
 from exopin.exceptions import ValidationError
-from exopin.leg.model import LegModel, as_leg, load_model
+from exopin.leg.model import LegModel, as_leg
 
 MUJOCO_MISSING = "validate needs MuJoCo: pip install 'exopin[validate]'"
 SOURCES = ("urdf", "mjcf")
