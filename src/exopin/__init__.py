@@ -43,6 +43,7 @@ _PUBLIC = {
     "validate": "exopin.crosscheck.mujoco", "validate_engines": "exopin.crosscheck.engines",
     "drake_plant": "exopin.crosscheck.drake", "LegSwing": "exopin.viewer.scene",
     "write_swing_html": "exopin.viewer.scene", "reproduce": "exopin.paper.reproduce",
+    "explore": "exopin.explorer.page",
 }
 
 __all__ = sorted(_PUBLIC) + ["__version__"]

@@ -89,16 +89,18 @@ def variant_name(base: str, params: Mapping[str, Any]) -> str:
     return check_name(name, param="variant name")
 
 
-def parse_grid(spec: Mapping[str, Any]) -> dict[str, list[Any]]:
+def parse_grid(spec: Mapping[str, Any], known: Sequence[str] | None = None) -> dict[str, list[Any]]:
     """Normalise a grid: each parameter -> list of values (a scalar becomes a one-value list).
 
     A value may be a list, a scalar, or a table ``{start, stop, num}`` (linear,
-    end points included) or ``{start, stop, num, log = true}``.
+    end points included) or ``{start, stop, num, log = true}``. ``known``: the accepted
+    parameters (default :data:`PARAMETERS`).
     """
+    known = tuple(PARAMETERS) if known is None else tuple(known)
     grid: dict[str, list[Any]] = {}
     for key, raw in spec.items():
-        if key not in PARAMETERS:
-            raise DesignError(f"{key}: unknown design parameter; known: {', '.join(PARAMETERS)}")
+        if key not in known:
+            raise DesignError(f"{key}: unknown design parameter; known: {', '.join(known)}")
         if isinstance(raw, Mapping):
             try:
                 a, b, num = float(raw["start"]), float(raw["stop"]), int(raw["num"])
