@@ -22,6 +22,13 @@ if TYPE_CHECKING:
     import pandas as pd
 
 TMP_PREFIX = ".exopin-tmp-"
+STDOUT = "-"
+"""The output path that means standard output (``-o -``)."""
+
+
+def is_stdout(path) -> bool:
+    """True if ``path`` is ``-`` (standard output)."""
+    return path is not None and str(path) == STDOUT
 
 
 def check_output_path(path: str | os.PathLike[str], *, param: str = "output") -> Path:
@@ -33,6 +40,8 @@ def check_output_path(path: str | os.PathLike[str], *, param: str = "output") ->
     p = Path(path)
     if str(path) == "":
         raise OutputError(f"{param}: must be a file path, got an empty string")
+    if is_stdout(path):
+        return p
     if p.is_dir():
         raise OutputError(f"{param}: {str(p)!r} is a folder, expected a file path")
     parent = p.parent if str(p.parent) else Path(".")
@@ -98,6 +107,13 @@ def atomic_open(path: str | os.PathLike[str], mode: str = "wb") -> Iterator[_io.
 def atomic_write(path: str | os.PathLike[str], data: bytes | str) -> Path:
     """Write ``data`` to ``path`` atomically (temp file, fsync, rename). Returns the path."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
+    if is_stdout(path):  # -o -: the bytes go to standard output
+        import sys
+
+        sys.stdout.flush()
+        sys.stdout.buffer.write(raw)
+        sys.stdout.buffer.flush()
+        return Path(STDOUT)
     try:
         with atomic_open(path, "wb") as f:
             f.write(raw)

@@ -62,17 +62,81 @@ def number(unit: str = "", *, integer: bool = False):
     return parse
 
 
+def number_list(unit: str = ""):
+    """An argparse type: one comma-separated list ``1,4,8`` of :func:`number` values.
+
+    The one list syntax of every option that takes several values (used with
+    ``action="extend"``, a repeated option adds to the list).
+    """
+    one = number(unit)
+
+    def parse(text: str) -> list[float]:
+        items = text.split(",")
+        if any(not s.strip() for s in items):
+            raise argparse.ArgumentTypeError(f"a list is comma-separated numbers like 1,4,8, got {text!r}")
+        return [one(s) for s in items]
+
+    parse.__name__ = "list of numbers"
+    return parse
+
+
 class Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line on stderr, exit status 2."""
 
     def error(self, message: str):  # noqa: D401
         self.exit(2, f"{self.prog}: error: {message}\n")
 
+    def option_strings(self) -> list[str]:
+        """Every option string this parser accepts (``--omega-max``, ``-o``, ...)."""
+        return sorted({s for a in self._actions for s in a.option_strings})
+
+
+def nearest(word: str, candidates) -> str | None:
+    """The candidate closest to a mistyped ``word`` (difflib ratio >= 0.6), or None."""
+    import difflib
+
+    found = difflib.get_close_matches(word, list(candidates), n=1, cutoff=0.6)
+    return found[0] if found else None
+
+
+TABLE_SUFFIXES = (".csv", ".parquet", ".pq")
+"""Extensions of a table output (CSV; Parquet for .parquet/.pq)."""
+
+
+def output_path(path, accepted: tuple[str, ...], *, param: str = "output", stdout: bool = False):
+    """Check an output path before any work: ``-`` is standard output, else an accepted extension.
+
+    Returns ``"-"``, None (no path given) or the checked :class:`~pathlib.Path`.
+
+    Raises:
+        OutputError: ``-`` where standard output carries something else, an
+            extension not in ``accepted`` (the message names the accepted ones),
+            or a path that cannot be written (:func:`exopin.io.check_output_path`).
+    """
+    from pathlib import Path
+
+    from exopin.exceptions import OutputError
+    from exopin.io import check_output_path
+
+    if path is None:
+        return None
+    if str(path) == "-":
+        if not stdout:
+            raise OutputError(f"{param}: standard output ('-') is not available for this output; give a file "
+                              f"ending in {', '.join(accepted)}")
+        return "-"
+    suffix = Path(path).suffix.lower()
+    if suffix not in accepted:
+        got = f"extension {suffix!r}" if suffix else "no extension"
+        raise OutputError(f"{param}: {str(path)!r} has {got}; accepted: {', '.join(accepted)}")
+    return check_output_path(path, param=param)
+
 
 class Common:
     """Options and helpers shared by the commands."""
 
     number = staticmethod(number)
+    number_list = staticmethod(number_list)
 
     @staticmethod
     def add_design_options(p: argparse.ArgumentParser, *, urdf_positional: bool = False) -> None:
@@ -174,6 +238,9 @@ class Common:
 
         return PaperSwing(hip_phase_deg=args.hip_phase_deg, knee_form=args.knee_form)
 
+    TABLE_SUFFIXES = TABLE_SUFFIXES
+    output_path = staticmethod(output_path)
+
     @staticmethod
     def add_output(p: argparse.ArgumentParser, *, required: bool = False, help: str = "output file") -> None:
         """``-o/--output``."""
@@ -192,8 +259,11 @@ def build_parser(only: str | None = None) -> Parser:
     so a command does not pay for importing what the other commands' options need
     (the result of parsing a command line that starts with ``only`` is the same).
     """
+    from exopin import __version__
+
     parser = Parser(prog="exopin", description="Actuator design for gait-training exoskeletons "
                     "(Andrade & Bonato 2021, ExoRoboWalker).")
+    parser.add_argument("--version", action="version", version=f"exopin {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
     for name in COMMANDS:
@@ -214,6 +284,51 @@ def build_parser(only: str | None = None) -> Parser:
 def _command_of(argv: list[str]) -> str | None:
     """The command a command line names, if its first word is one."""
     return argv[0] if argv and argv[0] in COMMANDS else None
+
+
+def available_commands() -> list[str]:
+    """The commands of :data:`COMMANDS` whose module is present."""
+    out = []
+    for name in COMMANDS:
+        try:
+            importlib.import_module(f"{__name__}.{name}")
+        except ModuleNotFoundError as e:
+            if e.name == f"{__name__}.{name}":
+                continue
+            raise
+        out.append(name)
+    return out
+
+
+def command_list() -> str:
+    """Usage and every command with its one-line help (what bare ``exopin`` prints)."""
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    helps = {a.dest: (a.help or "") for a in sub._choices_actions}
+    width = max(len(n) for n in sub.choices)
+    lines = ["usage: exopin [--version] COMMAND [options]  (exopin COMMAND -h for a command's options)", "",
+             "commands:"]
+    lines += [f"  {n.ljust(width)}  {helps.get(n, '')}".rstrip() for n in sub.choices]
+    return "\n".join(lines) + "\n"
+
+
+def _unknown_arguments(parser: Parser, args: argparse.Namespace, extras: list[str]) -> int:
+    """Report arguments no option took: name the command, show its usage, suggest the nearest option."""
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    cmd = sub.choices[args.command]
+    word = extras[0]
+    sys.stderr.write(cmd.format_usage())
+    if word.startswith("-") and len(word) > 1:
+        opt = word.split("=", 1)[0]
+        guess = nearest(opt, cmd.option_strings())
+        hint = f" (did you mean {guess}?)" if guess else f" (exopin {args.command} -h lists the options)"
+        sys.stderr.write(f"exopin {args.command}: unknown option {opt}{hint}\n")
+    else:
+        hint = ""
+        if _NUMBER.match(word):
+            hint = " (several values are one comma-separated list, e.g. --omega 1,4,8)"
+        sys.stderr.write(f"exopin {args.command}: unexpected argument {word!r}{hint}\n")
+    return 2
 
 
 _SHOWN: set[str] = set()
@@ -261,11 +376,22 @@ def main(argv: list[str] | None = None) -> int:
     warnings.showwarning = _one_line_warning
     warnings.simplefilter("always", ExopinWarning)
     words = sys.argv[1:] if argv is None else list(argv)
+    if not words:
+        sys.stdout.write(command_list())
+        return 0
+    if not words[0].startswith("-") and words[0] not in COMMANDS:
+        guess = nearest(words[0], available_commands())
+        hint = f" (did you mean {guess}?)" if guess else ""
+        sys.stderr.write(f"exopin: unknown command {words[0]!r}{hint}; commands: "
+                         f"{', '.join(available_commands())}\n")
+        return 2
     parser = build_parser(only=_command_of(words))
     try:
-        args = parser.parse_args(words)
+        args, extras = parser.parse_known_args(words)
     except SystemExit as e:
         return int(e.code or 0)
+    if extras:
+        return _unknown_arguments(parser, args, extras)
     previous = _catch_sigterm()
     try:
         return int(args._run(args) or 0)

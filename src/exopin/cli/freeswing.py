@@ -94,6 +94,11 @@ def run(args) -> int:
     from exopin.io import atomic_write, check_output_path, table_bytes, write_table
     from exopin.cli import Common
 
+    if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
+        args.output = None
+    Common.output_path(args.png, (".png",), param="png")
+    Common.output_path(args.map, (".png",), param="map")
+    Common.output_path(args.html, (".html", ".htm"), param="html")
     png = None
     if not args.no_png:
         if args.png is not None:

@@ -52,12 +52,14 @@ def run(args) -> int:
     from exopin.leg.design import EXOROBOWALKER
     from exopin.exceptions import IdentificationError
     from exopin.actuators.identify import identify
-    from exopin.io import check_output_path, write_table
+    from exopin.cli import Common
+    from exopin.io import write_table
     from exopin.leg.model import load_model
 
     for path, what in ((args.output, "output"), (args.table, "table")):
         if path is not None:
-            check_output_path(path, param=what)
+            Common.output_path(path, (".urdf", ".xml") if what == "output" else Common.TABLE_SUFFIXES,
+                               param=what)
     if args.base is not None:
         if args.thigh is not None or args.shank is not None:
             raise IdentificationError("base: give either --base or --thigh/--shank, not both")

@@ -132,7 +132,9 @@ def run(args) -> int:
 
     px, xs = parse_axis(args.x, label="x")
     py, ys = parse_axis(args.y, label="y")
-    out = check_output_path(args.output) if args.output is not None else None
+    out = Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True)
+    if out == "-":
+        out = None
     plot = None
     if not args.no_plot:
         if args.plot is not None:

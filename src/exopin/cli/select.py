@@ -65,7 +65,8 @@ def run(args) -> int:
     band = parse_band(args.band)
     if args.top < 1:
         raise DesignError(f"top: must be a whole number >= 1, got {args.top}")
-    csv = check_output_path(args.output)
+
+    csv = Common.output_path(args.output, (".csv",))
     plot = None if args.no_plot else check_output_path(args.plot or csv.with_suffix(".png"), param="plot")
     if plot is not None and Path(plot).resolve() == Path(csv).resolve():
         raise DesignError("plot: must differ from the CSV output")

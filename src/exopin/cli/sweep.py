@@ -25,13 +25,13 @@ def run(args) -> int:
     import sys
 
     from exopin.exceptions import DesignError
-    from exopin.io import check_output_path, table_bytes, write_table
+    from exopin.io import table_bytes, write_table
     from exopin.analysis.sweep import omega_grid, sweep
 
     from exopin.cli import Common
 
-    if args.output is not None:
-        check_output_path(args.output)
+    if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
+        args.output = None
     grid = omega_grid(args.omega_min, args.omega_max, args.n_omega, spacing=args.spacing)
     if args.urdfs:
         if Common.design_params(args):

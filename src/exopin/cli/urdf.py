@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import sys
 
+URDF_SUFFIXES = (".urdf", ".xml")
+
 
 def add_parser(sub, common):
     p = sub.add_parser("urdf", help="write the URDF of a design",
@@ -15,12 +17,13 @@ def add_parser(sub, common):
 
 
 def run(args) -> int:
-    from exopin.io import check_output_path
+    from exopin.cli import Common
     from exopin.leg.urdf import render_urdf, write_urdf
 
+    if Common.output_path(args.output, URDF_SUFFIXES, stdout=True) == "-":
+        args.output = None
     design = common_design(args)
     if args.output is not None:
-        check_output_path(args.output)
         write_urdf(design, args.output, mujoco=not args.no_mujoco)
     else:
         sys.stdout.write(render_urdf(design, mujoco=not args.no_mujoco))

@@ -13,9 +13,8 @@ def add_parser(sub, common):
                     "and is reported and explained separately). Also runs double_pendulum_simple "
                     "from example-robot-data. Exit status 1 if the exact parts disagree.")
     common.add_design_options(p, urdf_positional=True)
-    p.add_argument("--omega", type=common.number("rad/s"), action="append", metavar="W",
-                   help="swing frequency [rad/s]; repeat for several "
-                        "(default 0.5 1 2 3.5 5 7.5 10)")
+    p.add_argument("--omega", type=common.number_list("rad/s"), action="extend", metavar="W1,W2,...",
+                   help="swing frequencies [rad/s], a comma-separated list (default 0.5,1,2,3.5,5,7.5,10)")
     p.add_argument("--samples", type=common.number(integer=True), default=256,
                    help="samples per period n (256)")
     p.add_argument("--no-reference", action="store_true",
@@ -38,7 +37,7 @@ def run(args) -> int:
 
     import pandas as pd
 
-    from exopin.io import atomic_write, check_output_path, write_table
+    from exopin.io import atomic_write, write_table
     from exopin.crosscheck.mujoco import (
         DEFAULT_OMEGAS,
         ValidationError,
@@ -49,9 +48,8 @@ def run(args) -> int:
     )
     from exopin.cli import Common
 
-    for path in (args.output, args.report):
-        if path is not None:
-            check_output_path(path)
+    Common.output_path(args.output, Common.TABLE_SUFFIXES)
+    Common.output_path(args.report, (".md", ".txt"), param="report")
     if not (math.isfinite(args.tol) and 0 < args.tol <= 1):
         raise ValidationError(f"tol: must be a finite number in (0, 1], got {args.tol!r}")
     import_mujoco()
