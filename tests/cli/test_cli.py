@@ -297,8 +297,8 @@ def test_bad_input_in_a_process(argv, param, tmp_path, bad_files, exopin_exe):
 
 
 def test_no_command_and_unknown_command(capsys):
-    assert main([]) == 2
-    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+    assert main([]) == 0  # bare exopin lists the commands (tests/cli/test_surface.py)
+    capsys.readouterr()
     assert main(["frobnicate"]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
 

@@ -245,7 +245,9 @@ def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db
     With ``reference=True`` the metric is the ideal pendulum's torque amplitude
     (``p2p(tau_hat)``): the frequency markers w_hat of the paper's figures.
     Otherwise it is the design's ``metric`` (e.g. ``magnitude_db``, Fig. 7).
-    A minimum on the grid's edge is returned as that edge (no interior minimum).
+    A minimum on the grid's first or last point is not a minimum of the curve
+    (it may fall further outside the grid): that joint gets NaN, "no interior
+    minimum".
     ``db_reference`` is the ideal pendulum eq. 18 divides by (see :func:`evaluate`).
     """
     traj = PaperSwing() if trajectory is None else trajectory
@@ -271,7 +273,7 @@ def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db
         col = table[:, j]
         i = int(np.nanargmin(col))
         if i in (0, len(g) - 1):
-            result[j] = g[i]
+            result[j] = np.nan  # no interior minimum
         else:
             result[j] = refine_minimum(lambda x, j=j: float(values([x])[0, j]), g, col)
     return result

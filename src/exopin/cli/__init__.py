@@ -106,6 +106,8 @@ TABLE_SUFFIXES = (".csv", ".parquet", ".pq")
 def output_path(path, accepted: tuple[str, ...], *, param: str = "output", stdout: bool = False):
     """Check an output path before any work: ``-`` is standard output, else an accepted extension.
 
+    A path without an extension is written in the first accepted format.
+
     Returns ``"-"``, None (no path given) or the checked :class:`~pathlib.Path`.
 
     Raises:
@@ -126,9 +128,9 @@ def output_path(path, accepted: tuple[str, ...], *, param: str = "output", stdou
                               f"ending in {', '.join(accepted)}")
         return "-"
     suffix = Path(path).suffix.lower()
-    if suffix not in accepted:
-        got = f"extension {suffix!r}" if suffix else "no extension"
-        raise OutputError(f"{param}: {str(path)!r} has {got}; accepted: {', '.join(accepted)}")
+    if suffix and suffix not in accepted:  # no extension: the default format (the first accepted)
+        raise OutputError(f"{param}: {str(path)!r} has the unknown extension {suffix!r}; accepted: "
+                          f"{', '.join(accepted)}")
     return check_output_path(path, param=param)
 
 
@@ -312,6 +314,25 @@ def command_list() -> str:
     return "\n".join(lines) + "\n"
 
 
+def _first_unknown_option(parser: Parser, words: list[str]) -> str | None:
+    """The first ``--word`` of a command line that no option of its command takes (nor abbreviates)."""
+    if not words or words[0] not in COMMANDS:
+        return None
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    cmd = sub.choices.get(words[0])
+    if cmd is None:
+        return None
+    opts = cmd.option_strings()
+    for w in words[1:]:
+        if w == "--":
+            break
+        if w.startswith("--") and len(w) > 2:
+            opt = w.split("=", 1)[0]
+            if opt not in opts and not any(o.startswith(opt) for o in opts):
+                return w
+    return None
+
+
 def _unknown_arguments(parser: Parser, args: argparse.Namespace, extras: list[str]) -> int:
     """Report arguments no option took: name the command, show its usage, suggest the nearest option."""
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
@@ -386,6 +407,9 @@ def main(argv: list[str] | None = None) -> int:
                          f"{', '.join(available_commands())}\n")
         return 2
     parser = build_parser(only=_command_of(words))
+    typo = _first_unknown_option(parser, words)
+    if typo is not None:  # before argparse's own checks (a missing -o would hide the typo)
+        return _unknown_arguments(parser, argparse.Namespace(command=words[0]), [typo])
     try:
         args, extras = parser.parse_known_args(words)
     except SystemExit as e:

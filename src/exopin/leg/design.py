@@ -59,6 +59,58 @@ def check_name(value: str, *, param: str = "name") -> str:
     return value
 
 
+def format_value(v: Any) -> str:
+    """A number as the shortest text that reads back to the same float (``50``, ``0.4200001``, ``1e-05``).
+
+    Distinct floats give distinct texts, so names built from them never collide.
+    """
+    if isinstance(v, bool):
+        return "on" if v else "off"
+    s = repr(float(v))
+    if s.endswith(".0"):
+        s = s[:-2]
+    return s.replace("+", "")
+
+
+_TOKEN = re.compile(r"^(?P<key>[A-Za-z_]+?)(?P<x>x?)(?P<value>[0-9][0-9.e-]*)$")
+
+
+def derived_name(name: str, key: str, value: Any, *, scale: bool = False) -> str:
+    """The name of a variant: ``name`` with the token ``-<key><value>`` (``exorobowalker-N50``).
+
+    A token of the same key replaces the earlier one (``-N50`` then N = 80 gives
+    ``-N80``); a scale token (``-massx2``) multiplies an earlier one. A name longer
+    than 64 characters keeps its first 40 and a digest of the whole, so it stays
+    unique and deterministic.
+    """
+    parts = name.split("-")
+    head, tokens = parts[0], parts[1:]
+    kept = []
+    for t in tokens:
+        m = _TOKEN.match(t)
+        if m and m["key"] == key and bool(m["x"]) == scale:
+            if scale:
+                try:
+                    value = float(value) * float(m["value"])
+                except ValueError:
+                    kept.append(t)
+                    continue
+            continue
+        kept.append(t)
+    if value is None and key in kept:
+        return name
+    tok = f"{key}{'x' if scale else ''}{format_value(value)}" if value is not None else key
+    if scale and float(value) == 1.0:
+        out = "-".join([head] + kept)
+    else:
+        out = "-".join([head] + kept + [tok])
+    if len(out) > 64:
+        import hashlib
+
+        out = f"{out[:40]}-{hashlib.sha1(out.encode('utf-8')).hexdigest()[:12]}"
+    return out
+
+
 def check_number(value: Any, *, param: str, unit: str, low: float = 0.0, high: float,
                  allow_zero: bool = False) -> float:
     """Return ``value`` as a float if it is finite and in range.
@@ -226,6 +278,18 @@ class LegDesign:
         """The same design under another name."""
         return replace(self, name=name)
 
+    def _named(self, tokens: list[tuple[str, Any, bool]]) -> LegDesign:
+        """This design with the variant tokens (key, validated value, scale) added to its name.
+
+        Every modifier names what it changed (``EXOROBOWALKER.with_ratio(50)`` is
+        ``exorobowalker-N50``), so distinct variants get distinct names by default;
+        :meth:`renamed` gives any other name.
+        """
+        name = self.name
+        for key, value, scale in tokens:
+            name = derived_name(name, key, value, scale=scale)
+        return self if name == self.name else replace(self, name=name)
+
     def scaled(self, mass: float = 1.0, inertia: float = 1.0, *, thigh: float = 1.0,
                shank: float = 1.0, length: float = 1.0) -> LegDesign:
         """Scale masses, reflected inertias and lengths by factors.
@@ -245,9 +309,10 @@ class LegDesign:
                 kw["je"] = a.reflected_inertia * inertia
             return replace(a, **kw)
 
-        return replace(self, thigh=self.thigh * thigh * length, shank=self.shank * shank * length,
-                       hip=act(self.hip, True), knee=act(self.knee, True),
-                       ankle=act(self.ankle, False))
+        d = replace(self, thigh=self.thigh * thigh * length, shank=self.shank * shank * length,
+                    hip=act(self.hip, True), knee=act(self.knee, True), ankle=act(self.ankle, False))
+        return d._named([(k, v, True) for k, v in (("mass", mass), ("Je", inertia), ("thigh", thigh),
+                                                   ("shank", shank), ("length", length)) if v != 1.0])
 
     def with_ratio(self, ratio: float | None = None, *, hip: float | None = None,
                    knee: float | None = None, keep_inertia: bool = False) -> LegDesign:
@@ -267,39 +332,51 @@ class LegDesign:
             return replace(a, ratio=n, je=je)
 
         # the ankle actuator has no joint in the planar model: its ratio is left as it is
-        return replace(self, hip=act(self.hip, hip_n), knee=act(self.knee, knee_n))
+        d = replace(self, hip=act(self.hip, hip_n), knee=act(self.knee, knee_n))
+        if hip_n is not None and knee_n is not None and d.hip.ratio == d.knee.ratio:
+            return d._named([("N", d.hip.ratio, False)])
+        return d._named([(k, a.ratio, False) for k, a, n in (("Nhip", d.hip, hip_n), ("Nknee", d.knee, knee_n))
+                         if n is not None])
 
     def with_inertia(self, je: float | None = None, *, hip: float | None = None,
                      knee: float | None = None) -> LegDesign:
         """Set the reflected inertia Je [kg m^2] directly (both joints or one)."""
         hip_je = hip if hip is not None else je
         knee_je = knee if knee is not None else je
-        return replace(
+        d = replace(
             self,
             hip=replace(self.hip, je=hip_je) if hip_je is not None else self.hip,
             knee=replace(self.knee, je=knee_je) if knee_je is not None else self.knee,
         )
+        if hip_je is not None and knee_je is not None and d.hip.je == d.knee.je:
+            return d._named([("Je", d.hip.je, False)])
+        return d._named([(k, a.je, False) for k, a, v in (("Jehip", d.hip, hip_je), ("Jeknee", d.knee, knee_je))
+                         if v is not None])
 
     def with_masses(self, *, hip: float | None = None, knee: float | None = None,
                     ankle: float | None = None) -> LegDesign:
         """Set actuator masses [kg]; ``knee`` is m1, ``ankle`` is m2."""
-        return replace(
+        d = replace(
             self,
             hip=replace(self.hip, mass=hip) if hip is not None else self.hip,
             knee=replace(self.knee, mass=knee) if knee is not None else self.knee,
             ankle=replace(self.ankle, mass=ankle) if ankle is not None else self.ankle,
         )
+        return d._named([(k, a.mass, False) for k, a, v in (("mhip", d.hip, hip), ("mknee", d.knee, knee),
+                                                             ("mankle", d.ankle, ankle)) if v is not None])
 
     def with_lengths(self, *, thigh: float | None = None, shank: float | None = None) -> LegDesign:
         """Set link lengths [m]."""
-        return replace(self, thigh=self.thigh if thigh is None else thigh,
-                       shank=self.shank if shank is None else shank)
+        d = replace(self, thigh=self.thigh if thigh is None else thigh,
+                    shank=self.shank if shank is None else shank)
+        return d._named([(k, x, False) for k, x, v in (("thigh", d.thigh, thigh), ("shank", d.shank, shank))
+                         if v is not None])
 
     def without_friction(self) -> LegDesign:
         """The same design with friction off at every joint (``tau_f = 0``)."""
         return replace(self, hip=replace(self.hip, friction=False),
                        knee=replace(self.knee, friction=False),
-                       ankle=replace(self.ankle, friction=False))
+                       ankle=replace(self.ankle, friction=False))._named([("nofriction", None, False)])
 
     def without_inertia(self) -> LegDesign:
         """The same design with ``Je = 0`` at both joints."""

@@ -111,6 +111,13 @@ class LegModel:
     joint_names: tuple[str, ...] = ()
     ratio: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
+    def __repr__(self) -> str:
+        """One short line: name, joints, Je and whether it carries an exopin design (not the URDF text)."""
+        je = ", ".join(f"{x:.4g}" for x in self.armature)
+        src = "exopin design" if self.design is not None else "foreign URDF"
+        return (f"LegModel(name={self.name!r}, nv={self.nv}, joints={list(self.joint_names)}, "
+                f"armature=[{je}], {src}, urdf={len(self.urdf)} chars)")
+
     @property
     def nv(self) -> int:
         """Number of degrees of freedom."""

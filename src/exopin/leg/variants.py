@@ -21,8 +21,8 @@ from typing import Any
 import pandas as pd
 from tqdm.auto import tqdm
 
-from exopin.leg.design import EXOROBOWALKER, LegDesign, check_name
-from exopin.exceptions import DesignError
+from exopin.leg.design import EXOROBOWALKER, LegDesign, check_name, format_value
+from exopin.exceptions import DesignError, OutputError
 from exopin.io import atomic_write, check_output_dir, remove_stale_temps, write_table
 from exopin.leg.urdf import render_urdf
 
@@ -74,14 +74,17 @@ def apply_params(design: LegDesign, params: Mapping[str, Any]) -> LegDesign:
     return d
 
 
-def _fmt(v: Any) -> str:
-    if isinstance(v, bool):
-        return "on" if v else "off"
-    return f"{float(v):g}".replace("+", "")
+_fmt = format_value
 
 
 def variant_name(base: str, params: Mapping[str, Any]) -> str:
-    """Deterministic name of a variant: ``base__key-value__key-value`` (keys in grid order)."""
+    """Deterministic name of a variant: ``base__key-value__key-value`` (keys in grid order).
+
+    Values are written with as many digits as they need to read back exactly
+    (:func:`~exopin.leg.design.format_value`), so distinct values give distinct
+    names (``thigh-0.42`` and ``thigh-0.4200001``); a name longer than 64
+    characters becomes ``base__<digest of the full name>``.
+    """
     name = "__".join([base] + [f"{k}-{_fmt(v)}" for k, v in params.items()])
     if len(name) > 64:  # too long for a name: keep it unique and deterministic with a digest
         digest = hashlib.sha1(name.encode("utf-8")).hexdigest()[:10]
@@ -137,7 +140,18 @@ def expand(grid: Mapping[str, list[Any]]) -> list[dict[str, Any]]:
 
 
 def build_variants(grid: Mapping[str, list[Any]], base: LegDesign = EXOROBOWALKER) -> list[tuple[dict[str, Any], LegDesign]]:
-    """Every design of the grid (validated before anything is written)."""
+    """Every design of the grid (validated before anything is written).
+
+    Raises:
+        DesignError: a parameter lists the same value twice (two files would be one).
+    """
+    for key, values in grid.items():
+        seen: dict[str, Any] = {}
+        for v in values:
+            text = _fmt(v) if isinstance(v, (bool, int, float)) else repr(v)
+            if text in seen:
+                raise DesignError(f"{key}: the value {text} is listed twice; give each value once")
+            seen[text] = v
     out = []
     for params in expand(grid):
         d = apply_params(base, params)
@@ -145,22 +159,63 @@ def build_variants(grid: Mapping[str, list[Any]], base: LegDesign = EXOROBOWALKE
     return out
 
 
+INDEX = "index.csv"
+
+
+def previous_variants(folder: Path) -> set[str]:
+    """The URDF files an earlier ``write_variants`` made in ``folder``.
+
+    Those its ``index.csv`` lists, and URDFs carrying an ``<exopin:design>``
+    record (an interrupted run writes ``index.csv`` last). Other files are not
+    exopin's and are never touched.
+    """
+    made: set[str] = set()
+    index = folder / INDEX
+    if index.is_file():
+        try:
+            made |= {str(f) for f in pd.read_csv(index)["file"]}
+        except (OSError, ValueError, KeyError, pd.errors.ParserError):
+            pass
+    for f in folder.glob("*.urdf"):
+        try:
+            with open(f, "rb") as fh:
+                if b"<exopin:design" in fh.read(200_000):
+                    made.add(f.name)
+        except OSError:
+            pass
+    return {f for f in made if "/" not in f and f.endswith(".urdf") and (folder / f).is_file()}
+
+
 def write_variants(grid: Mapping[str, list[Any]], outdir: str | os.PathLike[str], *,
-                   base: LegDesign = EXOROBOWALKER, mujoco: bool = True,
+                   base: LegDesign = EXOROBOWALKER, mujoco: bool = True, force: bool = False,
                    progress: bool | None = None) -> pd.DataFrame:
     """Write one URDF per grid point into ``outdir`` plus ``index.csv``.
 
     Every design is validated before the first file is written. A file that
     already holds the exact rendering is kept (a rerun after an interruption
     redoes only what is missing); each file is written atomically and
-    ``index.csv`` last.
+    ``index.csv`` last. The folder and ``index.csv`` always agree: variants an
+    earlier run made there that this grid does not (:func:`previous_variants`)
+    are refused unless ``force``, which removes them.
 
     Returns:
         The index: ``file``, the grid parameters, and the paper's symbols of each design.
+
+    Raises:
+        OutputError: the folder holds other variants and ``force`` is False.
     """
     variants = build_variants(grid, base)
+    names = [d.name + ".urdf" for _, d in variants]
+    if len(set(names)) != len(names):  # cannot happen with distinct values; a guard for the index
+        raise DesignError("grid: two variants would share a file name")
     folder = check_output_dir(outdir)
+    stale = sorted(previous_variants(folder) - set(names))
+    if stale and not force:
+        raise OutputError(f"outdir: {str(folder)!r} already holds {len(stale)} other variants (e.g. "
+                          f"{stale[0]}); use another folder, or --force (force=True) to replace them")
     remove_stale_temps(folder)
+    for f in stale:
+        (folder / f).unlink()
     rows = []
     disable = (not progress) if progress is not None else None
     for params, design in tqdm(variants, desc="variants", unit="urdf", disable=disable):
@@ -171,5 +226,5 @@ def write_variants(grid: Mapping[str, list[Any]], outdir: str | os.PathLike[str]
             atomic_write(target, text)
         rows.append({"file": fname, **{k: params[k] for k in grid}, **design.summary()})
     index = pd.DataFrame(rows)
-    write_table(index, folder / "index.csv")
+    write_table(index, folder / INDEX)
     return index
