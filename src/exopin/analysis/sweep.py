@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from tqdm.auto import tqdm
+from tqdm.std import tqdm  # text bars: no ipywidgets needed in a notebook
 
 from exopin.leg.design import LegDesign
 from exopin.dynamics.inverse import inverse_dynamics

@@ -416,6 +416,9 @@ def main(argv: list[str] | None = None) -> int:
         return int(e.code or 0)
     if extras:
         return _unknown_arguments(parser, args, extras)
+    import shlex
+
+    args.command_line = shlex.join(["exopin", *words])
     previous = _catch_sigterm()
     try:
         return int(args._run(args) or 0)

@@ -18,8 +18,11 @@ def add_parser(sub, common):
     p.add_argument("--engine", choices=("regressor", "reference", "parallel"), default="regressor", help="dynamics engine")
     p.add_argument("--no-sensitivity", action="store_true", help="skip the mass and phase sensitivity tables")
     p.add_argument("--freeswing", action="store_true",
-                   help="add the free-swing section: simulated natural frequencies (~15 s)")
+                   help="add the free-swing section: 25 small-amplitude simulations of the unpowered leg "
+                        "against the Figs. 5 and 7 trends (15-30 s more on a 2-core machine; its own progress bar)")
     common.add_quiet(p)
+    p.add_argument("-v", "--verbose", action="store_true",
+                   help="without a terminal, print one line per stage to stderr")
     return p
 
 
@@ -37,6 +40,7 @@ def run(args) -> int:
                       derivative=args.derivative, torque_metric=f"torque_{args.torque_stat}",
                       power_metric=f"power_{args.power_stat}", engine=args.engine)
     paths = reproduce(args.output, config=cfg, sensitivity=not args.no_sensitivity, freeswing=args.freeswing,
-                      progress=False if args.quiet else None)
+                      progress=False if args.quiet else None, verbose=args.verbose and not args.quiet,
+                      command=args.command_line)
     print(f"wrote {len(paths)} files to {args.output} (open {paths['report.html']})")
     return 0

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
-from tqdm.auto import tqdm
+from tqdm.std import tqdm  # text bars: no ipywidgets needed in a notebook
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign, check_name, format_value
 from exopin.exceptions import DesignError, OutputError

@@ -161,13 +161,27 @@ def fig9(base: LegDesign = EXOROBOWALKER) -> FigureSpec:
                       "transmission ratio; masses kept at m_Knee and m_Ankle.", cases, SIX_PANELS)
 
 
+FIG10_ACTUATORS = (("light", 0.5, 200, BLUE), ("standard", 1.0, 100, RED), ("heavy", 2.0, 50, YELLOW))
+"""The three actuators of Fig. 10 (the paper, Sec. III-B): (name, scale of m and Je, N, colour).
+The one definition the report, the notebooks and :func:`fig10_cases` use."""
+
+
+def fig10_cases(base: LegDesign = EXOROBOWALKER) -> tuple[Case, ...]:
+    """Fig. 10's designs: m and Je scaled by k (Je kept from ``base``, not eq. 1) at ratio N,
+    for (k, N) = (1/2, 200), (1, 100), (2, 50); named ``fig10_<name>_N<N>``."""
+    out = []
+    for name, k, n, color in FIG10_ACTUATORS:
+        d = base.with_ratio(n, keep_inertia=True)
+        if k != 1.0:
+            d = d.scaled(mass=k, inertia=k)
+        sym = {0.5: "m/2, Je/2", 1.0: "m, Je", 2.0: "2m, 2Je"}.get(k, f"{k:g}m, {k:g}Je")
+        out.append(Case(f"{sym}, N = {n}", d.renamed(f"fig10_{name}_N{n}"), color))
+    return tuple(out)
+
+
 def fig10(base: LegDesign = EXOROBOWALKER) -> FigureSpec:
-    """Fig. 10: (m/2, Je/2, N = 200), (m, Je, N = 100), (2m, 2Je, N = 50)."""
-    cases = (Case("m/2, Je/2, N = 200", base.with_ratio(200, keep_inertia=True)
-                  .scaled(mass=0.5, inertia=0.5).renamed("fig10_light_N200"), BLUE),
-             Case("m, Je, N = 100", base.with_ratio(100, keep_inertia=True).renamed("fig10_standard_N100"), RED),
-             Case("2m, 2Je, N = 50", base.with_ratio(50, keep_inertia=True)
-                  .scaled(mass=2.0, inertia=2.0).renamed("fig10_heavy_N50"), YELLOW))
+    """Fig. 10: (m/2, Je/2, N = 200), (m, Je, N = 100), (2m, 2Je, N = 50) (:data:`FIG10_ACTUATORS`)."""
+    cases = fig10_cases(base)
     return FigureSpec(10, "Combined effect of mass, inertia and friction",
                       "Combined effect of mass, apparent inertia and friction on the driving torques "
                       "and mechanical power.", cases, SIX_PANELS)

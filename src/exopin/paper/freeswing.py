@@ -69,7 +69,8 @@ def _same(table, a: str, b: str) -> bool:
 def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
                              factors=(0.5, 0.7071, 1.0, 1.4142, 2.0),
                              release_deg: float = 1.0, duration: float = 10.0,
-                             transparency: bool = True) -> ReportSection:
+                             transparency: bool = True, progress: bool | None = False,
+                             verbose: bool = False) -> ReportSection:
     """The free-swing section of ``exopin reproduce``: simulated natural frequencies against
     the trends of the paper's Figs. 5 and 7.
 
@@ -85,10 +86,15 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
     table over Je x {0, 0.5, 1, 2} and N = 50, 100, 160 (:func:`compare_designs`), and the
     20 deg release of ``base`` and of its N = 50 variant with every friction on.
 
+    ``progress`` / ``verbose``: the simulations' own progress (:class:`exopin.progress.Stages`:
+    one stage per variable and factor; the whole takes 15-30 s).
+
     Returns:
         a :class:`ReportSection`.
     """
     import matplotlib
+
+    from exopin.progress import Stages
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
@@ -103,11 +109,14 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
         "l_Thigh and l_Shank": lambda r: ideal.scaled(length=r),
     }
     rows = []
-    for var, make in variables.items():
-        for r in factors:
-            for row in _trend_rows({f"{var} R={r:g}": make(r)}, release_deg, duration):
-                row.update({"variable": var, "R": float(r)})
-                rows.append(row)
+    with Stages(len(variables) * len(factors), "free swing", progress=progress, verbose=verbose,
+                unit="case") as stages:
+        for var, make in variables.items():
+            for r in factors:
+                for row in _trend_rows({f"{var} R={r:g}": make(r)}, release_deg, duration):
+                    row.update({"variable": var, "R": float(r)})
+                    rows.append(row)
+                stages.update(f"{var} R={r:g}")
     table = pd.DataFrame(rows)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
     markers = {"Je": "o", "N = 100R": "d", "l_Thigh": "x", "l_Shank": "*", "l_Thigh and l_Shank": "s"}
@@ -119,7 +128,7 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
         ax.set_xscale("log", base=2)
         ax.set_xlabel("factor R of the variable")
         ax.set_ylabel(f"mode {i + 1} damped natural frequency [rad/s]")
-        ax.set_title(f"({'ab'[i]}) free swing, mode {i + 1} (markers: simulated; lines: linearised)")
+        ax.set_title(f"({'ab'[i]}) mode {i + 1}: markers simulated, lines linearised", fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
 

@@ -8,6 +8,7 @@ self-contained page apart from the figure files beside it (no external URL).
 from __future__ import annotations
 
 import html
+import re
 from dataclasses import dataclass
 
 import pandas as pd
@@ -24,6 +25,8 @@ class Block:
 
 
 def _cell(v) -> str:
+    if v is None:
+        return ""
     if isinstance(v, bool):
         return "yes" if v else "**no**"
     if isinstance(v, float):
@@ -70,7 +73,7 @@ def to_html(title: str, blocks: list[Block]) -> str:
         if b.kind == "heading":
             out.append(f"<h{b.level}>{e(str(b.content))}</h{b.level}>")
         elif b.kind == "text":
-            out.append(f"<p>{e(str(b.content))}</p>")
+            out.append(f"<p>{inline_html(str(b.content))}</p>")
         elif b.kind == "list":
             out.append("<ul>" + "".join(f"<li>{e(str(i))}</li>" for i in b.content) + "</ul>")
         elif b.kind == "table":
@@ -95,9 +98,20 @@ def to_html(title: str, blocks: list[Block]) -> str:
     return "\n".join(out) + "\n"
 
 
+_EMPHASIS = re.compile(r"(?<![\w*])\*(?!\s)([^*]+?)(?<!\s)\*(?![\w*])")
+_CODE = re.compile(r"`([^`]+)`")
+
+
+def inline_html(text: str) -> str:
+    """Escape ``text`` and render the inline Markdown it may carry: ``*emphasis*`` and ```code```."""
+    out = html.escape(text)
+    out = _CODE.sub(r"<code>\1</code>", out)
+    return _EMPHASIS.sub(r"<em>\1</em>", out)
+
+
 def _markdown_html(text: str) -> str:
     """The small Markdown subset sections use (headings, paragraphs, lists, pipe tables) as HTML."""
-    e = html.escape
+    e = inline_html
     out: list[str] = []
     para: list[str] = []
     items: list[str] = []

@@ -18,16 +18,17 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import pandas as pd
-from tqdm.auto import tqdm
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_bytes
 from exopin.dynamics.trajectory import PaperSwing
 from exopin.leg.urdf import render_urdf
 from exopin.paper import report as rp
-from exopin.paper.claims import claims_table, fig8_claims, fig10_claims
+from exopin.paper.claims import KNEE_MASS_RANGE, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
 from exopin.paper.figures import all_figures, fig8, fig10
-from exopin.paper.plot import draw, figure_bytes
+from exopin.paper.plot import FIG7_REFERENCE_BAND, draw, figure_bytes
+from exopin.paper.provenance import provenance
+from exopin.progress import Stages
 from exopin.paper.study import FigureData, StudyConfig, compute_figure, frequencies_table, study_markers
 
 MANIFEST = ".exopin-manifest.json"
@@ -88,17 +89,21 @@ def _manifest(folder: Path) -> dict:
 
 def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER, config: StudyConfig | None = None,
               sensitivity: bool = True, freeswing: bool = False,
-              progress: bool | None = None) -> dict[str, Path]:
+              progress: bool | None = None, verbose: bool = False,
+              command: str | None = None) -> dict[str, Path]:
     """Regenerate the paper's Figs. 4-10, their CSVs, the claims table and the report.
 
     Args:
         outdir: folder to write into (created if missing; its parent must exist).
         base: the standard design (ignored when ``config`` is given).
         config: the study's assumptions (default: :class:`StudyConfig` of ``base``).
-        sensitivity: compute the mass and phase sensitivity tables.
+        sensitivity: compute the mass and phase sensitivity tables and the claims'
+            ``holds_for_mass_range`` column (m_knee over :data:`KNEE_MASS_RANGE`).
         freeswing: add the free-swing section (simulated natural frequencies against
-            the Figs. 5 and 7 trends; ~15 s).
-        progress: progress bar (None: only on a terminal).
+            the Figs. 5 and 7 trends; 25 small-amplitude simulations, 15-30 s).
+        progress: progress bars (None: only on a terminal).
+        verbose: without a terminal, one line per stage on stderr.
+        command: the command line to record in the report's provenance.
 
     Returns:
         Output name -> path.
@@ -108,11 +113,11 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
     cfg = config or StudyConfig(base=base)
     manifest = _manifest(folder)
     paths: dict[str, Path] = {}
-    disable = (not progress) if progress is not None else None
     specs = all_figures(cfg.base)
     markers = study_markers(cfg)
     figures: dict[int, FigureData] = {}
-    bar = tqdm(total=len(specs) + 3 + (2 if sensitivity else 0), desc="reproduce", unit="step", disable=disable)
+    bar = Stages(len(specs) + 3 + (2 if sensitivity else 0) + (1 if freeswing else 0), "reproduce",
+                 progress=progress, verbose=verbose)
     for spec in specs:
         data = compute_figure(spec, cfg, markers)
         figures[spec.number] = data
@@ -131,7 +136,7 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         manifest[spec.key] = digest
         atomic_write(folder / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
         paths.update({f"{spec.key}.csv": csv_path, f"{spec.key}.png": png_path, f"{spec.key}.svg": svg_path})
-        bar.update(1)
+        bar.update(spec.key)
 
     urdf_dir = folder / "urdf"
     urdf_dir.mkdir(exist_ok=True)
@@ -139,17 +144,17 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
     for spec in specs:
         for case in spec.cases if spec.kind == "curves" else ():
             _write_if_changed(urdf_dir / f"{case.design.name}.urdf", render_urdf(case.design).encode())
-    bar.update(1)
+    bar.update("case URDFs")
 
-    claims = claims_table(figures, cfg)
+    claims = claims_table(figures, cfg, mass_range=KNEE_MASS_RANGE if sensitivity else None)
     freqs = frequencies_table(cfg)
     tables = {"claims.csv": claims, "frequencies.csv": freqs}
-    bar.update(1)
+    bar.update("claims" + (" (and at m_knee 0.6 ... 1.6 kg)" if sensitivity else ""))
     if sensitivity:
         tables["sensitivity_masses.csv"] = sensitivity_masses(cfg)
-        bar.update(1)
+        bar.update("mass sensitivity")
         tables["sensitivity_phase.csv"] = sensitivity_phase(cfg)
-        bar.update(1)
+        bar.update("phase sensitivity")
     for name, df in tables.items():
         _write_if_changed(folder / name, table_bytes(df))
         paths[name] = folder / name
@@ -158,7 +163,8 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
     if freeswing:
         from exopin.paper.freeswing import freeswing_report_section
 
-        section = freeswing_report_section(base=cfg.base, transparency=False)
+        section = freeswing_report_section(base=cfg.base, transparency=False, progress=progress,
+                                           verbose=verbose)
         _write_if_changed(folder / "freeswing.png", figure_bytes(section.figure, "png"))
         plt.close(section.figure)
         for name, df in section.tables.items():
@@ -167,19 +173,133 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
                    rp.Block("figure", "freeswing.png", caption="Simulated vs linearised natural frequencies "
                                                               "of the unpowered leg (Figs. 5 and 7 trends).")]
         paths["freeswing.png"] = folder / "freeswing.png"
+        bar.update("free swing")
+    blocks += provenance_blocks(command)
     _write_if_changed(folder / "report.md", rp.to_markdown(title, blocks).encode())
     _write_if_changed(folder / "report.html", rp.to_html(title, blocks).encode())
     paths["report.md"], paths["report.html"] = folder / "report.md", folder / "report.html"
-    bar.update(1)
+    bar.update("report")
     bar.close()
     return paths
 
 
+SHORT_NAMES = {
+    "fig10-power-max-hip": "Fig. 10 power gap, hip (paper 9.5 W)",
+    "fig10-power-max-knee": "Fig. 10 power gap, knee (paper 41.6 W)",
+    "fig10-torque-max-hip": "Fig. 10 torque gap, hip (paper 6.9 N m)",
+    "fig10-torque-max-knee": "Fig. 10 torque gap, knee (paper 11.6 N m)",
+    "fig10-power-range-hip": "Fig. 10 power band, hip (paper 0.7 - 6)",
+    "fig10-power-range-knee": "Fig. 10 power band, knee (paper 0.5 - 9)",
+    "fig8-heavier-knee-torque": "Fig. 8 knee torque band (paper 4 - 8)",
+}
+"""Column headings of the report's sensitivity tables (the CSVs keep the claim ids)."""
+
+
+def format_margin(margin: float, unit: str) -> str:
+    """A claim's margin for the report: signed, in its unit (a fraction as % of the paper's value)."""
+    import math
+
+    if margin is None or (isinstance(margin, float) and math.isnan(margin)):
+        return ""
+    if math.isinf(margin):
+        return "none found" if margin < 0 else "inf"
+    if unit == "fraction":
+        return f"{100 * margin:+.1f} % of the paper's value"
+    return f"{margin:+.3g} {unit}"
+
+
+def sensitivity_layout(df: pd.DataFrame, keys: list[str]) -> list[pd.DataFrame]:
+    """The 18-column sensitivity table as two narrow tables (maxima; bands), each cell 'value ok/FAILS'.
+
+    ``keys`` are the leading columns (the assumption varied); the CSV is unchanged.
+    """
+    groups = ([c for c in HEADLINE_IDS if "-max-" in c], [c for c in HEADLINE_IDS if "-max-" not in c])
+    out = []
+    for ids in groups:
+        t = df[keys].copy()
+        for cid in ids:
+            t[SHORT_NAMES.get(cid, cid)] = [f"{v} {'ok' if h else 'FAILS'}" for v, h in
+                                           zip(df[cid], df[cid + " holds"])]
+        out.append(t)
+    return out
+
+
+def provenance_blocks(command: str | None) -> list:
+    """The report's provenance section (no wall-clock time: reruns are byte-identical)."""
+    B = rp.Block
+    p = provenance(command)
+    return [B("heading", "Provenance"),
+            B("table", pd.DataFrame({"item": list(p), "value": list(p.values())})),
+            B("text", "No date is recorded unless SOURCE_DATE_EPOCH is set, so the same inputs give a "
+                      "byte-identical report.")]
+
+
+def failed_claim_blocks(claims: pd.DataFrame, figures: dict[int, FigureData]) -> list:
+    """The discussion of every claim that fails, computed from the figures' data."""
+    B = rp.Block
+    failed = claims[~claims["holds"].astype(bool)]
+    if failed.empty:
+        return [B("heading", "Claims that fail"), B("text", "None: every claim holds under its tolerance.")]
+    blocks = [B("heading", "Claims that fail")]
+    for row in failed.itertuples(index=False):
+        blocks.append(B("text", f"{row.id} ({row.figure}): {row.claim}. The paper: {row.paper_value}. Ours: "
+                                f"{row.ours}. Margin {format_margin(row.margin, row.margin_unit)} against "
+                                f"'{row.tolerance}'."))
+        if row.id.startswith("fig9-grows-power") and 9 in figures:
+            stats = fig9_power_statistics(figures[9])
+            knee = stats[stats["joint"] == "knee"].set_index("statistic")
+            own = row.id.removeprefix("fig9-grows-")
+            worst = knee.loc[own] if own in knee.index else None
+            keeps = [s for s in knee.index if s != own and bool(knee.loc[s, "grows"])]
+            lose = [s for s in knee.index if s != own and not bool(knee.loc[s, "grows"])]
+            if worst is not None:
+                labels = [c.label for c in figures[9].spec.cases]
+                a, b = worst["at"].split(" -> ")
+                means = [float(worst[lab]) for lab in labels]
+                others = [means[i + 1] - means[i] for i in range(len(means) - 1)
+                          if labels[i] != a]
+                hip_grows = bool(stats[(stats["joint"] == "hip") & (stats["statistic"] == own)]["grows"].all())
+                blocks.append(B("text",
+                    f"What it means: at the knee the mean {own} over the band does not grow from {a} to {b}: "
+                    f"{float(worst[a]):.3g} W against {float(worst[b]):.3g} W, a step of "
+                    f"{worst['smallest_step_W']:+.3g} W ({100 * worst['smallest_step_W'] / float(worst[b]):+.1f} % "
+                    f"of the {b} mean), while the other steps at the knee are "
+                    + ", ".join(f"{x:+.3g} W" for x in others)
+                    + (" and the hip grows at every step" if hip_grows else "")
+                    + ". The claim fails by a near tie of the two lowest ratios, not by a reversal of the "
+                      "trend. "
+                    + (f"Other statistics: {', '.join(keeps)} keep the claim (grow at every step at both "
+                       "joints)" if keeps else "No other statistic keeps the claim")
+                    + (f"; {', '.join(lose)} do not." if lose else ".")
+                    + " The claim is a statement about the whole curves that a mean over 0.1-10 rad/s "
+                      "summarises; the table gives each statistic's mean per N."))
+                blocks.append(B("table", stats.assign(smallest_step_W=stats["smallest_step_W"].map(
+                    lambda v: f"{v:+.3g}")).rename(columns={"smallest_step_W": "smallest step [W]"})))
+    return blocks
+
+
 def report_blocks(cfg: StudyConfig, figures: dict[int, FigureData], tables: dict[str, pd.DataFrame]):
     """The report's title and blocks."""
+    from exopin.paper.claims import RANGE_TOLERANCE, VALUE_TOLERANCE
+
     B = rp.Block
     claims = tables["claims.csv"]
     n_hold = int(claims["holds"].sum())
+    shown = pd.DataFrame({
+        "figure": claims["figure"],
+        "claim": claims["claim"],
+        "the paper (quoted)": claims["paper_value"] + " (" + claims["source"] + ")",
+        "paper value": claims["paper"],
+        "ours": claims["ours"],
+        "tolerance": claims["tolerance"],
+        "margin": [format_margin(m, u) for m, u in zip(claims["margin"], claims["margin_unit"])],
+        "holds": claims["holds"].astype(bool),
+        "holds for m_knee 0.6 - 1.6 kg": [
+            "not computed" if h is None or h != h else ("yes" if h else "no: " + n.removeprefix("fails "))
+            for h, n in zip(claims["holds_for_mass_range"], claims["mass_range_note"])],
+        "used in fit": claims["fitted"].map({True: "fitted", False: ""}),
+    })
+    computed = claims["holds_for_mass_range"].notna().any()
     blocks = [
         B("text", "Andrade & Bonato, 'The Role Played by Mass, Friction, and Inertia on the Driving Torques of "
                   "Lower-Limb Gait Training Exoskeletons', IEEE T-MRB 2021, regenerated by exopin from its "
@@ -191,29 +311,49 @@ def report_blocks(cfg: StudyConfig, figures: dict[int, FigureData], tables: dict
                   "with each case's own ideal as reference, Fig. 6 and the length curves of Fig. 7 would be "
                   "0 dB everywhere and Fig. 8 would rank the masses the other way round, contrary to the text."),
         B("heading", "Claims of Section III"),
-        B("text", f"{n_hold} of {len(claims)} claims hold. 'fitted' marks the four Fig. 10 maxima used to fit "
-                  "the two masses (docs/conventions.md); the other rows test the reproduction."),
-        B("table", claims[["figure", "claim", "paper", "ours", "holds"]].assign(
-            used_in_fit=claims["fitted"].map({True: "fitted", False: ""}))),
-        B("heading", "Frequencies"),
-        B("table", tables["frequencies.csv"]),
+        B("text", f"{n_hold} of {len(claims)} claims hold. Tolerances: a number holds within "
+                  f"{100 * VALUE_TOLERANCE:g}% of the paper's, a frequency band when each end lies within "
+                  f"{100 * RANGE_TOLERANCE:g}% of the paper's; every other claim is the strict comparison its "
+                  "tolerance column states. The margin is how far inside (+) or outside (-) that tolerance our "
+                  "value lies. 'the paper (quoted)' is the paper's text, verbatim ('...' joins two passages of "
+                  "one sentence). 'fitted' marks the four Fig. 10 maxima used to fit the two masses "
+                  "(docs/conventions.md); the other rows test the reproduction."),
+        B("table", shown),
     ]
+    if computed:
+        fails = claims[claims["holds_for_mass_range"].eq(False) & claims["holds"].astype(bool)]
+        blocks.append(B("text",
+            "Uncertainty of the fitted masses: the Fig. 10 fit pins m_ankle but leaves m_knee loose (0.6 - 1.6 kg "
+            "fit almost as well). The column 'holds for m_knee 0.6 - 1.6 kg' repeats every check with m_knee = "
+            + ", ".join(f"{m:g}" for m in KNEE_MASS_RANGE) + " kg (m_ankle as assumed): "
+            + (f"{len(fails)} claim(s) that hold here fail somewhere in that range ("
+               + "; ".join(f"{r.id}: {r.mass_range_note}" for r in fails.itertuples()) + ")."
+               if len(fails) else "every claim that holds here holds across the range.")))
+    blocks += failed_claim_blocks(claims, figures)
+    blocks += [B("heading", "Frequencies"), B("table", tables["frequencies.csv"])]
     for num in sorted(figures):
         spec = figures[num].spec
         stat = (f" Torque panels: {cfg.torque_metric}; power panels: {cfg.power_metric}."
                 if len(spec.panels) > 2 else "")
+        note = ""
+        if spec.kind == "minfreq":
+            note = (f" The length curves leave out R within {FIG7_REFERENCE_BAND:g} of 1: there the case is the "
+                    "dB reference itself (0 dB at every frequency), so a frequency of minimum is not defined "
+                    "(fig7.csv keeps every point).")
         blocks += [B("heading", f"Fig. {num}. {spec.title}"),
-                   B("figure", f"{spec.key}.png", caption=f"Fig. {num}. {spec.caption}{stat} "
-                                                          f"Data: {spec.key}.csv.")]
+                   B("figure", f"{spec.key}.png", caption=f"{spec.caption}{stat}{note} Data: {spec.key}.csv.")]
     if "sensitivity_masses.csv" in tables:
+        masses = sensitivity_layout(tables["sensitivity_masses.csv"], ["m_knee_kg", "m_ankle_kg"])
+        phases = sensitivity_layout(tables["sensitivity_phase.csv"], ["hip_phase_deg", "knee_form"])
         blocks += [
             B("heading", "Sensitivity to the assumed masses"),
             B("text", "The headline numbers for each assumed pair (m_knee, m_ankle); the paper does not state "
-                      "the masses. Columns ending in 'holds' apply the claims table's tolerances."),
-            B("table", tables["sensitivity_masses.csv"]),
+                      "the masses. 'ok' / 'FAILS' applies the claims table's tolerances. Maxima first, then the "
+                      "frequency bands [rad/s]; sensitivity_masses.csv has every column."),
+            B("table", masses[0]), B("table", masses[1]),
             B("heading", "Sensitivity to the trajectory phase"),
             B("text", "The same numbers for hip phases 0, 90, 180, 270 deg and both readings of the knee "
                       "motion (cosine: 32.5(1 - cos wt), the default; sine: 32.5(1 + sin wt))."),
-            B("table", tables["sensitivity_phase.csv"]),
+            B("table", phases[0]), B("table", phases[1]),
         ]
     return "exopin: reproduction of the ExoRoboWalker study", blocks
