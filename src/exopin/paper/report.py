@@ -49,7 +49,7 @@ def to_markdown(title: str, blocks: list[Block]) -> str:
             out.append("| " + " | ".join(map(str, df.columns)) + " |")
             out.append("|" + "---|" * len(df.columns))
             for row in df.itertuples(index=False):
-                out.append("| " + " | ".join(_cell(v).replace("|", "/") for v in row) + " |")
+                out.append("| " + " | ".join(_cell(v).replace("|", "\\|") for v in row) + " |")
             out.append("")
         elif b.kind == "figure":
             out += [f"![{b.caption}]({b.content})", "", f"*{b.caption}*", ""]

@@ -268,9 +268,10 @@ def failed_claim_blocks(claims: pd.DataFrame, figures: dict[int, FigureData]) ->
                     + (" and the hip grows at every step" if hip_grows else "")
                     + ". The claim fails by a near tie of the two lowest ratios, not by a reversal of the "
                       "trend. "
-                    + (f"Other statistics: {', '.join(keeps)} keep the claim (grow at every step at both "
-                       "joints)" if keeps else "No other statistic keeps the claim")
-                    + (f"; {', '.join(lose)} do not." if lose else ".")
+                    + (f"Other statistics: {' and '.join(keeps)} {'keeps' if len(keeps) == 1 else 'keep'} the "
+                       "claim (grows at every step at both joints)" if keeps else "No other statistic keeps "
+                       "the claim")
+                    + (f"; {' and '.join(lose)} {'does' if len(lose) == 1 else 'do'} not." if lose else ".")
                     + " The claim is a statement about the whole curves that a mean over 0.1-10 rad/s "
                       "summarises; the table gives each statistic's mean per N."))
                 blocks.append(B("table", stats.assign(smallest_step_W=stats["smallest_step_W"].map(

@@ -1,0 +1,150 @@
+"""Every shell command of the README runs (issue 17).
+
+The fenced ``bash`` blocks of README.md are parsed line by line and run in order in one
+temporary folder that holds the files they name (``examples/`` copied from the repository,
+``leg.urdf``-style inputs made by earlier commands or by the fixture below). A command fails
+the test if it exits non-zero. Left out, each for a stated reason:
+
+- the set-up steps of the first block (``python3.11 -m venv``, ``pip install``,
+  ``tools/install_chromium.sh``): they need the network; the rest of those lines runs;
+- ``python -m pytest``: this test is part of that run;
+- a live server (``--serve``), only where the README's own comment says it is a server.
+
+The Python block ("Python in five lines") runs too.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
+SETUP = re.compile(r"(^|\s)(python3(\.\d+)? -m venv|\S*pip install|bash tools/install_chromium\.sh)")
+PYTEST = re.compile(r"python -m pytest")
+
+
+def fenced_blocks(text: str, lang: str) -> list[str]:
+    """The bodies of the ```lang fenced blocks of a Markdown text."""
+    return re.findall(rf"^```{lang}\n(.*?)^```", text, flags=re.S | re.M)
+
+
+def readme_commands(text: str | None = None) -> list[tuple[str, str]]:
+    """(command, comment) of every line of the README's bash blocks; comment lines skipped."""
+    text = README.read_text(encoding="utf-8") if text is None else text
+    out = []
+    for block in fenced_blocks(text, "bash"):
+        for line in block.splitlines():
+            if not line.strip() or line.lstrip().startswith("#"):
+                continue
+            words = shlex.shlex(line, posix=True, punctuation_chars=False)
+            words.whitespace_split = True
+            words.commenters = "#"
+            cmd = " ".join(shlex.quote(w) if w != "&&" else w for w in words)
+            comment = line.split(" #", 1)[1].strip() if " #" in line else ""
+            out.append((cmd, comment))
+    return out
+
+
+def runnable(cmd: str, comment: str) -> tuple[str | None, str]:
+    """The part of a README command this test runs (None: none), and why a part is left out."""
+    parts = [p.strip() for p in cmd.split("&&")]
+    kept, why = [], []
+    for p in parts:
+        if SETUP.search(p):
+            why.append(f"set-up step {p.split()[0]!r} (network)")
+        elif PYTEST.search(p):
+            why.append("the test suite (this test is part of it)")
+        elif "--serve" in p.split():
+            if "server" not in comment:
+                raise AssertionError(f"README command starts a server but does not say so: {cmd}")
+            why.append("a live server")
+        else:
+            kept.append(p.replace(".venv/bin/", ""))
+    return (" && ".join(kept) if kept else None), "; ".join(why)
+
+
+def test_readme_parsing_finds_the_commands():
+    cmds = readme_commands()
+    assert len(cmds) >= 20
+    assert all(c.split()[0] in ("exopin", "python3.11") for c, _ in cmds), cmds
+    # every exopin subcommand the README uses exists
+    from exopin.cli import COMMANDS
+
+    used = {c.split()[1] for c, _ in cmds if c.startswith("exopin ")}
+    assert used <= set(COMMANDS), used - set(COMMANDS)
+    # the set-up line keeps its exopin part; the test-suite line keeps nothing
+    first, second = (runnable(*c) for c in cmds[:2])
+    assert first[0] == "exopin reproduce -o out --freeswing"
+    assert second[0] is None
+
+
+def test_runnable_refuses_an_unmarked_server():
+    with pytest.raises(AssertionError, match="server"):
+        runnable("exopin view --serve", "live viewer")
+    assert runnable("exopin view --serve", "a server")[0] is None
+
+
+def _inputs(folder: Path, exe_dir: Path) -> None:
+    """The files the README's commands read but do not make."""
+    import numpy as np
+
+    from exopin.dynamics.trajectory import PaperSwing
+    from exopin.leg.design import EXOROBOWALKER
+    from exopin.leg.urdf import write_urdf
+
+    shutil.copytree(ROOT / "examples", folder / "examples")
+    for name, d in (("a", EXOROBOWALKER), ("b", EXOROBOWALKER.with_ratio(50)), ("c", EXOROBOWALKER.with_ratio(100))):
+        write_urdf(d, folder / f"{name}.urdf")
+    (folder / "grid.toml").write_text("[grid]\nratio = [30, 50]\nthigh = {start = 0.3, stop = 0.5, num = 3}\n")
+    s = PaperSwing().sample(4.0, 64)
+    rows = ["t,q_hip,q_knee"] + [f"{t!r},{a!r},{b!r}" for t, (a, b) in zip(s.t, s.q)]
+    (folder / "recorded.csv").write_text("\n".join(rows) + "\n")
+    shutil.copy(ROOT / "examples" / "swing_log.csv", folder / "bench.csv")
+    shutil.copy(ROOT / "examples" / "fig10_actuators.toml", folder / "my.toml")
+    assert np.isfinite(s.q).all()
+
+
+@pytest.mark.slow
+def test_every_readme_command_runs(tmp_path, exopin_exe):
+    exe_dir = Path(exopin_exe).parent
+    _inputs(tmp_path, exe_dir)
+    env = dict(os.environ)
+    env.pop("PYTHONWARNINGS", None)
+    env["PATH"] = f"{exe_dir}{os.pathsep}{env.get('PATH', '')}"
+    env["MPLBACKEND"] = "Agg"
+    failures, ran, left_out = [], 0, []
+    for cmd, comment in readme_commands():
+        part, why = runnable(cmd, comment)
+        if why:
+            left_out.append(f"{cmd} -> {why}")
+        if part is None:
+            continue
+        r = subprocess.run(["bash", "-c", part], cwd=tmp_path, env=env, capture_output=True, timeout=900,
+                           stdin=subprocess.DEVNULL)
+        ran += 1
+        if r.returncode != 0:
+            failures.append(f"{part}\n  exit {r.returncode}: {r.stderr.decode(errors='replace').strip()[-800:]}")
+    assert not failures, "README commands that fail:\n" + "\n".join(failures)
+    assert ran >= 20
+    # what the commands promise exists
+    for name in ("out/report.html", "out/claims.csv", "leg.urdf", "variants/index.csv", "grid_variants/index.csv",
+                 "diff.csv", "validate.md", "map.csv", "map_optimum.csv", "map.png", "swing.html", "id.urdf"):
+        assert (tmp_path / name).is_file(), name
+
+
+@pytest.mark.slow
+def test_readme_python_block_runs(tmp_path):
+    blocks = fenced_blocks(README.read_text(encoding="utf-8"), "python")
+    assert blocks
+    for code in blocks:
+        r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, timeout=300,
+                           env={**os.environ, "MPLBACKEND": "Agg"})
+        assert r.returncode == 0, r.stderr.decode()
