@@ -194,7 +194,9 @@ def _band(mask, w):
 
 def test_claims_are_read_off_the_csv_curves(full):
     claims = pd.read_csv(full / "claims.csv").set_index("id")
-    assert list(claims.columns) == ["figure", "claim", "paper", "ours", "holds", "fitted"]
+    from exopin.paper.claims import COLUMNS
+
+    assert list(claims.columns) == list(COLUMNS[1:])
     assert claims.loc[claims.fitted].index.str.startswith("fig10-").all() and claims.fitted.sum() == 4
     fig10 = pd.read_csv(full / "fig10.csv")
     for joint in ("hip", "knee"):
@@ -266,7 +268,7 @@ def test_reports_name_every_figure_and_claim(full):
             assert name in page, name
     for row in claims.itertuples():
         for text in (row.claim, row.paper, row.ours):
-            assert str(text).replace("|", "/") in md, text
+            assert str(text).replace("|", "\\|") in md, text
             assert html.escape(str(text)) in page, text
     assert f"{int(claims.holds.sum())} of {len(claims)} claims hold" in md
     assert "http://" not in page and "https://" not in page

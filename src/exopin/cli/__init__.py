@@ -416,9 +416,7 @@ def main(argv: list[str] | None = None) -> int:
         return int(e.code or 0)
     if extras:
         return _unknown_arguments(parser, args, extras)
-    import shlex
-
-    args.command_line = shlex.join(["exopin", *words])
+    args.argv = list(words)
     previous = _catch_sigterm()
     try:
         return int(args._run(args) or 0)

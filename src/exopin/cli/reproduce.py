@@ -26,6 +26,31 @@ def add_parser(sub, common):
     return p
 
 
+def recorded_command(words: list[str]) -> str:
+    """The command line for the report's provenance, the output folder written OUTDIR.
+
+    The report lives in that folder, so its path adds nothing, and the same study
+    written to two folders gives two byte-identical reports.
+    """
+    import shlex
+
+    out, skip = [], False
+    for w in words:
+        if skip:
+            out.append("OUTDIR")
+            skip = False
+        elif w in ("-o", "--output"):
+            out.append(w)
+            skip = True
+        elif w.startswith("--output="):
+            out.append("--output=OUTDIR")
+        elif w.startswith("-o") and len(w) > 2:
+            out.append("-oOUTDIR")
+        else:
+            out.append(w)
+    return shlex.join(["exopin", *out])
+
+
 def run(args) -> int:
     from exopin.io import check_output_dir
     from exopin.paper import StudyConfig, reproduce
@@ -41,6 +66,6 @@ def run(args) -> int:
                       power_metric=f"power_{args.power_stat}", engine=args.engine)
     paths = reproduce(args.output, config=cfg, sensitivity=not args.no_sensitivity, freeswing=args.freeswing,
                       progress=False if args.quiet else None, verbose=args.verbose and not args.quiet,
-                      command=args.command_line)
+                      command=recorded_command(getattr(args, "argv", ["reproduce", "-o", args.output])))
     print(f"wrote {len(paths)} files to {args.output} (open {paths['report.html']})")
     return 0

@@ -230,8 +230,8 @@ def provenance_blocks(command: str | None) -> list:
     p = provenance(command)
     return [B("heading", "Provenance"),
             B("table", pd.DataFrame({"item": list(p), "value": list(p.values())})),
-            B("text", "No date is recorded unless SOURCE_DATE_EPOCH is set, so the same inputs give a "
-                      "byte-identical report.")]
+            B("text", "OUTDIR is the folder holding this report. No date is recorded unless SOURCE_DATE_EPOCH "
+                      "is set, so the same inputs give a byte-identical report.")]
 
 
 def failed_claim_blocks(claims: pd.DataFrame, figures: dict[int, FigureData]) -> list:
