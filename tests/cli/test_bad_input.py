@@ -590,7 +590,8 @@ def test_bad_input_matrix(matrix, capsys):
     assert not failures, summary + "\n" + "\n".join(failures)
 
 
-@pytest.mark.parametrize("argv,keyword", [([], "command"), (["no-such-command"], "invalid choice"),
+# bare `exopin` lists the commands (exit 0): tests/cli/test_surface.py
+@pytest.mark.parametrize("argv,keyword", [(["no-such-command"], "invalid choice"),
                                           (["--bogus-option"], "command"),  # argparse names the missing command first
                                           (["urdf", "--help=x"], "help")])
 def test_top_level_usage_errors(tmp_path, argv, keyword):

@@ -60,8 +60,10 @@ def test_bare_exopin_lists_every_command_with_its_help(capsys):
 def test_typo_names_the_command_shows_usage_and_suggests(capsys):
     assert main(["sweep", "--omega-mx", "8"]) == 2
     err = capsys.readouterr().err
-    assert "exopin sweep: unknown option --omega-mx (did you mean --omega-max?)" in err
-    assert err.startswith("usage: exopin sweep")
+    lines = err.splitlines()
+    assert len(lines) == 1  # one line, as every error (README, Errors)
+    assert lines[0].startswith("exopin sweep: unknown option --omega-mx (did you mean --omega-max?)")
+    assert "usage: exopin sweep [options] [URDF ...]" in lines[0]
 
 
 @pytest.mark.parametrize("command", [c for c in COMMANDS])

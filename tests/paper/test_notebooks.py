@@ -124,6 +124,8 @@ def test_notebook_runs(name, venv_kernel, tmp_path):
     for i, cell in enumerate(nb.cells):
         for out in cell.get("outputs", []):
             assert out.output_type != "error", f"{name}: cell {i}: {out.ename}: {out.evalue}"
+            # progress bars are text bars (tqdm.std): no ipywidgets warning in a notebook
+            assert "IProgress" not in out.get("text", ""), f"{name}: cell {i}: {out.get('text')}"
     probe = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.output_type == "stream").split()
     assert probe == [sys.executable, "Agg"], probe
     images = sum("image/png" in o.get("data", {}) for c in nb.cells for o in c.get("outputs", []))

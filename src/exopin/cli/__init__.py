@@ -333,22 +333,37 @@ def _first_unknown_option(parser: Parser, words: list[str]) -> str | None:
     return None
 
 
+def short_usage(cmd: argparse.ArgumentParser) -> str:
+    """A command's usage on one short line: required options and positionals, ``[options]`` for the rest."""
+    words = [cmd.prog]
+    for a in cmd._actions:
+        if a.option_strings and a.required:
+            words.append(f"{a.option_strings[0]} {a.metavar or a.dest.upper()}")
+    words.append("[options]")
+    for a in cmd._actions:
+        if not a.option_strings and not isinstance(a, argparse._SubParsersAction):
+            m = a.metavar or a.dest
+            words.append({"?": f"[{m}]", "*": f"[{m} ...]", "+": f"{m} [{m} ...]"}.get(a.nargs, m))
+    return "usage: " + " ".join(words)
+
+
 def _unknown_arguments(parser: Parser, args: argparse.Namespace, extras: list[str]) -> int:
-    """Report arguments no option took: name the command, show its usage, suggest the nearest option."""
+    """Report arguments no option took, on one line: name the command, suggest the nearest option,
+    and show its usage."""
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     cmd = sub.choices[args.command]
     word = extras[0]
-    sys.stderr.write(cmd.format_usage())
     if word.startswith("-") and len(word) > 1:
         opt = word.split("=", 1)[0]
         guess = nearest(opt, cmd.option_strings())
-        hint = f" (did you mean {guess}?)" if guess else f" (exopin {args.command} -h lists the options)"
-        sys.stderr.write(f"exopin {args.command}: unknown option {opt}{hint}\n")
+        hint = f" (did you mean {guess}?)" if guess else ""
+        msg = f"exopin {args.command}: unknown option {opt}{hint}"
     else:
         hint = ""
         if _NUMBER.match(word):
             hint = " (several values are one comma-separated list, e.g. --omega 1,4,8)"
-        sys.stderr.write(f"exopin {args.command}: unexpected argument {word!r}{hint}\n")
+        msg = f"exopin {args.command}: unexpected argument {word!r}{hint}"
+    sys.stderr.write(f"{msg}; {short_usage(cmd)} (exopin {args.command} -h lists the options)\n")
     return 2
 
 
@@ -403,7 +418,7 @@ def main(argv: list[str] | None = None) -> int:
     if not words[0].startswith("-") and words[0] not in COMMANDS:
         guess = nearest(words[0], available_commands())
         hint = f" (did you mean {guess}?)" if guess else ""
-        sys.stderr.write(f"exopin: unknown command {words[0]!r}{hint}; commands: "
+        sys.stderr.write(f"exopin: error: argument COMMAND: invalid choice: {words[0]!r}{hint}; commands: "
                          f"{', '.join(available_commands())}\n")
         return 2
     parser = build_parser(only=_command_of(words))

@@ -278,13 +278,16 @@ class LegDesign:
         """The same design under another name."""
         return replace(self, name=name)
 
-    def _named(self, tokens: list[tuple[str, Any, bool]]) -> LegDesign:
+    def _named(self, tokens: list[tuple[str, Any, bool]], before: LegDesign) -> LegDesign:
         """This design with the variant tokens (key, validated value, scale) added to its name.
 
         Every modifier names what it changed (``EXOROBOWALKER.with_ratio(50)`` is
         ``exorobowalker-N50``), so distinct variants get distinct names by default;
+        a modifier that changes nothing (``before`` is the same design) keeps the name;
         :meth:`renamed` gives any other name.
         """
+        if self == replace(before, name=self.name):
+            return self
         name = self.name
         for key, value, scale in tokens:
             name = derived_name(name, key, value, scale=scale)
@@ -312,7 +315,7 @@ class LegDesign:
         d = replace(self, thigh=self.thigh * thigh * length, shank=self.shank * shank * length,
                     hip=act(self.hip, True), knee=act(self.knee, True), ankle=act(self.ankle, False))
         return d._named([(k, v, True) for k, v in (("mass", mass), ("Je", inertia), ("thigh", thigh),
-                                                   ("shank", shank), ("length", length)) if v != 1.0])
+                                                   ("shank", shank), ("length", length)) if v != 1.0], self)
 
     def with_ratio(self, ratio: float | None = None, *, hip: float | None = None,
                    knee: float | None = None, keep_inertia: bool = False) -> LegDesign:
@@ -333,10 +336,13 @@ class LegDesign:
 
         # the ankle actuator has no joint in the planar model: its ratio is left as it is
         d = replace(self, hip=act(self.hip, hip_n), knee=act(self.knee, knee_n))
+        if d == replace(self, name=d.name):
+            return d  # nothing changed: the name stays
         if hip_n is not None and knee_n is not None and d.hip.ratio == d.knee.ratio:
-            return d._named([("N", d.hip.ratio, False)])
-        return d._named([(k, a.ratio, False) for k, a, n in (("Nhip", d.hip, hip_n), ("Nknee", d.knee, knee_n))
-                         if n is not None])
+            return d._named([("N", d.hip.ratio, False)], self)
+        return d._named([(k, a.ratio, False) for k, a, b, n in (("Nhip", d.hip, self.hip, hip_n),
+                                                                 ("Nknee", d.knee, self.knee, knee_n))
+                         if n is not None and a != b], self)
 
     def with_inertia(self, je: float | None = None, *, hip: float | None = None,
                      knee: float | None = None) -> LegDesign:
@@ -348,10 +354,13 @@ class LegDesign:
             hip=replace(self.hip, je=hip_je) if hip_je is not None else self.hip,
             knee=replace(self.knee, je=knee_je) if knee_je is not None else self.knee,
         )
+        if d == self:
+            return d
         if hip_je is not None and knee_je is not None and d.hip.je == d.knee.je:
-            return d._named([("Je", d.hip.je, False)])
-        return d._named([(k, a.je, False) for k, a, v in (("Jehip", d.hip, hip_je), ("Jeknee", d.knee, knee_je))
-                         if v is not None])
+            return d._named([("Je", d.hip.je, False)], self)
+        return d._named([(k, a.je, False) for k, a, b, v in (("Jehip", d.hip, self.hip, hip_je),
+                                                              ("Jeknee", d.knee, self.knee, knee_je))
+                         if v is not None and a != b], self)
 
     def with_masses(self, *, hip: float | None = None, knee: float | None = None,
                     ankle: float | None = None) -> LegDesign:
@@ -362,21 +371,21 @@ class LegDesign:
             knee=replace(self.knee, mass=knee) if knee is not None else self.knee,
             ankle=replace(self.ankle, mass=ankle) if ankle is not None else self.ankle,
         )
-        return d._named([(k, a.mass, False) for k, a, v in (("mhip", d.hip, hip), ("mknee", d.knee, knee),
-                                                             ("mankle", d.ankle, ankle)) if v is not None])
+        return d._named([(k, a.mass, False) for k, a, b in (("mhip", d.hip, self.hip), ("mknee", d.knee, self.knee),
+                                                             ("mankle", d.ankle, self.ankle)) if a != b], self)
 
     def with_lengths(self, *, thigh: float | None = None, shank: float | None = None) -> LegDesign:
         """Set link lengths [m]."""
         d = replace(self, thigh=self.thigh if thigh is None else thigh,
                     shank=self.shank if shank is None else shank)
-        return d._named([(k, x, False) for k, x, v in (("thigh", d.thigh, thigh), ("shank", d.shank, shank))
-                         if v is not None])
+        return d._named([(k, x, False) for k, x, y in (("thigh", d.thigh, self.thigh), ("shank", d.shank, self.shank))
+                         if x != y], self)
 
     def without_friction(self) -> LegDesign:
         """The same design with friction off at every joint (``tau_f = 0``)."""
         return replace(self, hip=replace(self.hip, friction=False),
                        knee=replace(self.knee, friction=False),
-                       ankle=replace(self.ankle, friction=False))._named([("nofriction", None, False)])
+                       ankle=replace(self.ankle, friction=False))._named([("nofriction", None, False)], self)
 
     def without_inertia(self) -> LegDesign:
         """The same design with ``Je = 0`` at both joints."""
