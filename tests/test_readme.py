@@ -105,7 +105,7 @@ def _inputs(folder: Path, exe_dir: Path) -> None:
         write_urdf(d, folder / f"{name}.urdf")
     (folder / "grid.toml").write_text("[grid]\nratio = [30, 50]\nthigh = {start = 0.3, stop = 0.5, num = 3}\n")
     s = PaperSwing().sample(4.0, 64)
-    rows = ["t,q_hip,q_knee"] + [f"{t!r},{a!r},{b!r}" for t, (a, b) in zip(s.t, s.q)]
+    rows = ["t,q_hip,q_knee"] + [f"{float(t)!r},{float(a)!r},{float(b)!r}" for t, (a, b) in zip(s.t, s.q)]
     (folder / "recorded.csv").write_text("\n".join(rows) + "\n")
     shutil.copy(ROOT / "examples" / "swing_log.csv", folder / "bench.csv")
     shutil.copy(ROOT / "examples" / "fig10_actuators.toml", folder / "my.toml")

@@ -559,8 +559,9 @@ def identified_design(base: LegDesign, estimates: Mapping[str, float], *, name: 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ExopinWarning)
-            d = replace(base, hip=joint("hip"), knee=joint("knee"), name=name or f"{base.name}_identified")
-            return d.with_masses(knee=estimates["m1"], ankle=estimates["m2"])
+            d = replace(base, hip=joint("hip"), knee=joint("knee"))
+            d = d.with_masses(knee=estimates["m1"], ankle=estimates["m2"])
+            return d.renamed(name or f"{base.name}_identified")  # after the change: the given name, kept
     except DesignError as e:
         raise IdentificationError(f"identified design: {e}") from None
 
