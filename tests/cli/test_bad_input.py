@@ -40,6 +40,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow
+
 TIMEOUT = 5.0
 """Budget of one run [s] (CPU time of the child; the wall clock too on an idle machine)."""
 MAX_WALL = 30.0
@@ -79,6 +81,7 @@ class Command:
 
 COMMANDS: dict[str, Command] = {
     "urdf": Command(number="--thigh", output=("file", "leg.urdf")),
+    "mjcf": Command(number="--thigh", output=("file", "leg.xml")),
     "variants": Command(base=("--ratio", "50,80", "-q"), number="--ratio", output=("dir", "variants"),
                         required=(("-o",),), name=None),
     "swing": Command(base=("--omega", "4"), number="--omega", urdf="positional", output=("file", "swing.csv"),
