@@ -408,7 +408,11 @@ def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_p
 
     # 3. a temp file a killed process left behind is removed; the rerun completes everything
     (out / f"{TMP_PREFIX}stale.png").write_bytes(b"\x89PNG half")
-    reproduce(out, config=cfg, sensitivity=False, progress=False)
+    from exopin.cli.reproduce import recorded_command
+
+    # the report records the command line (output folder as OUTDIR): the CLI's, as the reference's
+    reproduce(out, config=cfg, sensitivity=False, progress=False,
+              command=recorded_command(["reproduce", "-o", str(out), *QUICK]))
     assert files(out) == reference
 
 
