@@ -141,9 +141,13 @@ def test_every_readme_command_runs(tmp_path, exopin_exe):
 
 
 @pytest.mark.slow
-def test_readme_python_block_runs(tmp_path):
+def test_readme_python_block_runs(tmp_path, exopin_exe):
+    """Each Python block, in a folder with the files the blocks read (leg.urdf, leg.xml)."""
     blocks = fenced_blocks(README.read_text(encoding="utf-8"), "python")
     assert blocks
+    for args in (("urdf", "-o", "leg.urdf"), ("mjcf", "-o", "leg.xml")):
+        r = subprocess.run([exopin_exe, *args], cwd=tmp_path, capture_output=True, timeout=120)
+        assert r.returncode == 0, r.stderr.decode()
     for code in blocks:
         r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, timeout=300,
                            env={**os.environ, "MPLBACKEND": "Agg"})
