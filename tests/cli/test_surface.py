@@ -76,7 +76,7 @@ def test_typo_suggestion_for_every_command(command, capsys):
                    if s.startswith("--") and s not in ("--help",)), key=len)
     target = opts[-1]
     typo = target[:-2] + target[-1]  # one letter dropped
-    if difflib.get_close_matches(typo, opts, n=1, cutoff=0.6) != [target]:
+    if difflib.get_close_matches(typo, opts, n=1, cutoff=0.75) != [target]:
         pytest.skip("another option is nearer")
     assert main([command, typo]) == 2
     err = capsys.readouterr().err

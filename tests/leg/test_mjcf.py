@@ -211,7 +211,7 @@ def test_cli_mjcf(tmp_path, exopin_exe):
 @pytest.mark.parametrize("args, status, word", [
     (("--ratio", "-3"), 1, "ratio"),
     (("--thigh", "abc"), 2, "thigh"),
-    (("--engine", "mujoco"), 2, "unrecognized"),
+    (("--engine", "mujoco"), 2, "unknown option --engine"),  # the CLI's own message (issue 17)
     (("--name", "bad name"), 1, "name"),
 ])
 def test_cli_mjcf_bad_input_one_line_nothing_written(tmp_path, exopin_exe, args, status, word):

@@ -92,10 +92,10 @@ class Parser(argparse.ArgumentParser):
 
 
 def nearest(word: str, candidates) -> str | None:
-    """The candidate closest to a mistyped ``word`` (difflib ratio >= 0.6), or None."""
+    """The candidate closest to a mistyped ``word`` (difflib ratio >= 0.75), or None."""
     import difflib
 
-    found = difflib.get_close_matches(word, list(candidates), n=1, cutoff=0.6)
+    found = difflib.get_close_matches(word, list(candidates), n=1, cutoff=0.75)
     return found[0] if found else None
 
 

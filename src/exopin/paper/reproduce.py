@@ -274,8 +274,10 @@ def failed_claim_blocks(claims: pd.DataFrame, figures: dict[int, FigureData]) ->
                     + (f"; {' and '.join(lose)} {'does' if len(lose) == 1 else 'do'} not." if lose else ".")
                     + " The claim is a statement about the whole curves that a mean over 0.1-10 rad/s "
                       "summarises; the table gives each statistic's mean per N."))
-                blocks.append(B("table", stats.assign(smallest_step_W=stats["smallest_step_W"].map(
-                    lambda v: f"{v:+.3g}")).rename(columns={"smallest_step_W": "smallest step [W]"})))
+                shown = {("smallest step [W]" if k == "smallest_step_W" else k):
+                         ([f"{v:+.3g}" for v in col] if k == "smallest_step_W" else list(col))
+                         for k, col in stats.items()}
+                blocks.append(B("table", pd.DataFrame(shown)))
     return blocks
 
 
