@@ -77,8 +77,8 @@ def _draw_minfreq(data: FigureData) -> Figure:
                 y[near_reference] = np.nan  # the reference itself: 0 dB everywhere, no minimum
             if np.all(np.isnan(y)):
                 continue  # no minimum in the band: not shown (the paper omits N on the hip)
-            keep = ~np.isnan(y)
-            ax.plot(r[keep], y[keep], ls="-", lw=0.8, marker=case.marker, color=case.color, label=case.label)
+            # NaN breaks the line: a left-out point is a gap, not a straight line across it
+            ax.plot(r, y, ls="-", lw=0.8, marker=case.marker, color=case.color, label=case.label)
         sym = r"$\hat\omega_{1n}$" if j == 0 else r"$\hat\omega_{2n}$"
         ax.axhline(data.markers[j], color="0.35", ls="--", lw=1.0, label=f"{sym} = {data.markers[j]:.2f} rad/s")
         ax.set_xlabel("factor R")
