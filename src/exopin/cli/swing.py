@@ -25,7 +25,7 @@ def run(args) -> int:
     if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
         args.output = None
     leg = Common.leg_from_args(args)
-    samples = Common.samples_from_args(args)
+    samples = Common.samples_from_args(args, leg)
     if samples.q.shape[1] == 2:
         leg.require_leg()
     df = swing_frame(leg, samples, parts=args.parts)
