@@ -68,14 +68,17 @@ def test_typo_names_the_command_shows_usage_and_suggests(capsys):
 
 @pytest.mark.parametrize("command", [c for c in COMMANDS])
 def test_typo_suggestion_for_every_command(command, capsys):
-    """Derived from each command's own options: drop one letter of its longest option."""
+    """Derived from each command's own options: swap two letters in the middle of its longest option."""
     if command not in available_commands():
         pytest.skip(f"{command} not installed here")
     sub = _subparsers(build_parser(only=command))
     opts = sorted((s for a in sub.choices[command]._actions for s in a.option_strings
                    if s.startswith("--") and s not in ("--help",)), key=len)
     target = opts[-1]
-    typo = target[:-2] + target[-1]  # one letter dropped
+    k = len(target) // 2
+    typo = target[:k] + target[k + 1] + target[k] + target[k + 2:]  # two letters swapped
+    if typo == target or any(o.startswith(typo) for o in opts):  # argparse takes a prefix as the option
+        pytest.skip("the typo is an abbreviation")
     if difflib.get_close_matches(typo, opts, n=1, cutoff=0.75) != [target]:
         pytest.skip("another option is nearer")
     assert main([command, typo]) == 2
