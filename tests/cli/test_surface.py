@@ -246,3 +246,28 @@ def test_output_path_helper_rejects_before_work(tmp_path):
         output_path(tmp_path / "x.xlsx", (".csv", ".parquet", ".pq"))
     assert output_path("-", (".csv",), stdout=True) == "-"
     assert output_path(None, (".csv",)) is None
+
+
+def test_progress_bars_need_no_ipywidgets():
+    """tqdm.auto warns "IProgress not found" in a notebook without ipywidgets: exopin uses tqdm.std."""
+    from pathlib import Path
+
+    src = Path(__file__).resolve().parents[2] / "src" / "exopin"
+    users = [str(p.relative_to(src)) for p in src.rglob("*.py") if "tqdm.auto" in p.read_text(encoding="utf-8")]
+    assert users == []
+
+
+def test_reproduce_verbose_prints_one_line_per_stage(tmp_path):
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "exopin", "reproduce", "--no-sensitivity", "--n-omega", "20", "-v",
+                        "-o", str(tmp_path / "out")], capture_output=True, timeout=600)
+    assert r.returncode == 0, r.stderr.decode()
+    lines = r.stderr.decode().splitlines()  # not a terminal: no bar, one line per stage
+    n = len(lines)
+    assert lines == [ln for ln in lines if ln.startswith("reproduce: ")]
+    assert lines[0] == f"reproduce: 1/{n} fig4" and lines[-1] == f"reproduce: {n}/{n} report", lines
+    quiet = subprocess.run([sys.executable, "-m", "exopin", "reproduce", "--no-sensitivity", "--n-omega", "20",
+                            "-o", str(tmp_path / "out")], capture_output=True, timeout=600)
+    assert quiet.returncode == 0 and quiet.stderr == b""  # without -v and a terminal: nothing

@@ -101,7 +101,7 @@ def explorer_basis(lengths=LENGTHS, *, samples: int = DEFAULT_SAMPLES, progress:
         samples: samples per period (the default is :func:`~exopin.analysis.sweep.sweep`'s).
         progress: show a progress bar.
     """
-    from tqdm.auto import tqdm
+    from tqdm.std import tqdm  # text bars: no ipywidgets needed in a notebook
 
     ls = _check_lengths(lengths)
     phase = PaperSwing().phase_samples(check_samples(samples))
