@@ -110,6 +110,12 @@ def _inputs(folder: Path, exe_dir: Path) -> None:
     shutil.copy(ROOT / "examples" / "swing_log.csv", folder / "bench.csv")
     shutil.copy(ROOT / "examples" / "fig10_actuators.toml", folder / "my.toml")
     assert np.isfinite(s.q).all()
+    # a ```toml block of the README is the file the text names just before it (e.g. my_device.toml)
+    text = README.read_text(encoding="utf-8")
+    for m in re.finditer(r"^```toml\n(.*?)^```", text, flags=re.S | re.M):
+        names = re.findall(r"([\w.-]+\.toml)", text[max(0, m.start() - 600):m.start()])
+        if names and not (folder / names[-1]).exists():
+            (folder / names[-1]).write_text(m.group(1), encoding="utf-8")
 
 
 @pytest.mark.slow
