@@ -124,7 +124,8 @@ def test_bad_input_one_line_status_1_nothing_written(tmp_path, capsys, command, 
     args = [_table_file(tmp_path, a[len("TABLE:"):]) if a.startswith("TABLE:") else a for a in args]
     before = sorted(p.name for p in tmp_path.iterdir())
     extra = ["--omega", "4"] if command == "swing" else (["--n-omega", "3", "-q"] if command == "sweep" else [])
-    rc = main([command, *args, *extra, "-o", str(tmp_path / "out.file")])
+    out = "out.urdf" if command == "urdf" else "out.csv"  # an extension the command writes (issue 17)
+    rc = main([command, *args, *extra, "-o", str(tmp_path / out)])
     err = capsys.readouterr().err.strip().splitlines()
     err = [ln for ln in err if "warning" not in ln]
     assert rc == 1
