@@ -140,8 +140,10 @@ MUTATIONS: tuple[Mutation, ...] = (
       "tests/cli/test_cli.py", "a refused input exits 0"),
     M("io-temp-prefix", "io.py", 'TMP_PREFIX = ".exopin-tmp-"', 'TMP_PREFIX = "exopin-tmp-"',
       "tests/test_io.py", "temporary files no longer hidden and no longer recognised as exopin's"),
-    M("plots-label-case", "plots/style.py", "return label if capital else label[:1].lower() + label[1:]",
-      "return label", "tests/analysis tests/dynamics/test_freeswing.py", "axis labels keep their capital"),
+    M("plots-star-swapped", "plots/designmap.py",
+      "ax.plot(o[x].to_numpy(float), o[y].to_numpy(float), marker=\"*\"",
+      "ax.plot(o[y].to_numpy(float), o[x].to_numpy(float), marker=\"*\"", "tests/plots",
+      "the design map's optimum star drawn with x and y swapped"),
     # -- io ------------------------------------------------------------------------------------------
     M("io-no-fsync", "io.py", "os.replace(tmp, p)", "os.replace(tmp, str(p) + '.new')", "tests/test_io.py",
       "the atomic write renames to the wrong name"),
