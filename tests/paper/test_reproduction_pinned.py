@@ -67,9 +67,16 @@ def test_each_claim_holds_as_pinned(study):
 def test_the_tolerances_are_pinned(study):
     assert claims_mod.RANGE_TOLERANCE == 0.2
     assert claims_mod.VALUE_TOLERANCE == 0.05
-    table = study[2]
-    if "tolerance" in table.columns:  # the report's own column, when it carries one
-        assert table["tolerance"].notna().all()
+    table = study[2].set_index("id")
+    ranged = ("fig8-heavier-knee-torque", "fig10-power-range-hip", "fig10-power-range-knee")
+    valued = ("fig10-power-max-hip", "fig10-power-max-knee", "fig10-torque-max-hip", "fig10-torque-max-knee")
+    for i in ranged:
+        assert table.loc[i, "tolerance"] == "each end within 20% of the paper's", i
+    for i in valued:
+        assert table.loc[i, "tolerance"] == "within 5% of the paper's", i
+    assert table["tolerance"].astype(str).str.len().gt(0).all()
+    # the margin says how far inside (>= 0) or outside (< 0) the tolerance a claim is
+    np.testing.assert_array_equal(table["holds"].astype(bool), table["margin"].astype(float) >= 0)
 
 
 def test_fitted_claims_are_the_four_fig10_maxima(study):
