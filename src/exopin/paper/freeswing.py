@@ -69,7 +69,8 @@ def _same(table, a: str, b: str) -> bool:
 def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
                              factors=(0.5, 0.7071, 1.0, 1.4142, 2.0),
                              release_deg: float = 1.0, duration: float = 10.0,
-                             transparency: bool = True) -> ReportSection:
+                             transparency: bool = True, progress: bool | None = False,
+                             verbose: bool = False) -> ReportSection:
     """The free-swing section of ``exopin reproduce``: simulated natural frequencies against
     the trends of the paper's Figs. 5 and 7.
 
@@ -85,9 +86,14 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
     table over Je x {0, 0.5, 1, 2} and N = 50, 100, 160 (:func:`compare_designs`), and the
     20 deg release of ``base`` and of its N = 50 variant with every friction on.
 
+    ``progress`` / ``verbose``: the simulations' own progress (:class:`exopin.progress.Stages`:
+    one stage per variable and factor; the whole takes 15-30 s).
+
     Returns:
         a :class:`ReportSection`.
     """
+    from exopin.progress import Stages
+
     import pandas as pd
 
     nf, ideal = base.without_friction(), base.ideal()
@@ -99,11 +105,14 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
         "l_Thigh and l_Shank": lambda r: ideal.scaled(length=r),
     }
     rows = []
-    for var, make in variables.items():
-        for r in factors:
-            for row in _trend_rows({f"{var} R={r:g}": make(r)}, release_deg, duration):
-                row.update({"variable": var, "R": float(r)})
-                rows.append(row)
+    with Stages(len(variables) * len(factors), "free swing", progress=progress, verbose=verbose,
+                unit="case") as stages:
+        for var, make in variables.items():
+            for r in factors:
+                for row in _trend_rows({f"{var} R={r:g}": make(r)}, release_deg, duration):
+                    row.update({"variable": var, "R": float(r)})
+                    rows.append(row)
+                stages.update(f"{var} R={r:g}")
     table = pd.DataFrame(rows)
     fig = plot_frequency_trends(table)
 
