@@ -164,7 +164,7 @@ def _strides_from_time(name: str, t: np.ndarray, q: np.ndarray, strikes: np.ndar
     elif stride_time is not None:
         T = float(stride_time)
         h = float(np.median(np.diff(t)))
-        n = int(math.floor((t[-1] - t[0] + 0.5 * h) / T))
+        n = int(math.floor((t[-1] - t[0] + h) / T + 1e-3))  # the last sample may be one step before T (0.1%)
         if n < 1:
             raise GaitError(f"{name}: fewer than one cycle ({t[-1] - t[0]:g} s recorded, stride time {T:g} s)")
         bounds = [(t[0] + k * T, t[0] + (k + 1) * T) for k in range(n)]
