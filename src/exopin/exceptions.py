@@ -59,3 +59,11 @@ class ViewerError(ExopinError):
 
 class ExopinWarning(UserWarning):
     """A value is accepted but lies outside the range the paper uses."""
+
+
+class NonFiniteError(ExopinError, ValueError):
+    """A result is NaN or infinite: it is refused rather than written."""
+
+
+class LimitError(ExopinError, ValueError):
+    """The work or memory an input asks for is beyond a documented limit."""

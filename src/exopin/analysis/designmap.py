@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign
+from exopin.dynamics.trajectory import check_samples
 from exopin.exceptions import DesignError, ExopinWarning, OutputError, TrajectoryError
 from exopin.analysis.metrics import METRICS
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES
@@ -137,7 +138,8 @@ def build_designs(base: LegDesign, param_x: str, xs: np.ndarray, param_y: str, y
 def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metric: str = "power_mean_abs",
                *, base: LegDesign = EXOROBOWALKER, fixed: Mapping[str, Any] | None = None, best: str = "min",
                trajectory=None, samples: int = DEFAULT_SAMPLES, derivative: str = "analytic",
-               engine: str = "regressor", db_reference=None, progress: bool | None = None) -> pd.DataFrame:
+               engine: str = "regressor", db_reference=None, progress: bool | None = None,
+               max_memory: float | None = None, max_work: float | None = None) -> pd.DataFrame:
     """One metric over a grid of two design parameters and the frequency.
 
     Args:
@@ -186,7 +188,12 @@ def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metr
         raise DesignError(f"map size: designs x frequencies must be at most {MAX_CELLS}, got "
                           f"{nx} x {ny} x {W} = {nx * ny * W}; use fewer values or frequencies")
     fixed = _check_fixed(fixed, param_x, param_y)
-    kw = dict(trajectory=trajectory, samples=samples, derivative=derivative, engine=engine,
+    from exopin.limits import check_work, design_block
+
+    n = check_samples(samples)
+    check_work(nx * ny, W, n, max_memory=max_memory, max_work=max_work, what="map size")
+    block_size = min(DESIGN_BLOCK, design_block(n))
+    kw = dict(max_memory=max_memory, max_work=max_work,trajectory=trajectory, samples=samples, derivative=derivative, engine=engine,
               progress=progress)
     if db_reference is not None:
         kw["db_reference"] = db_reference
@@ -199,8 +206,8 @@ def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metr
             apply_params(base, {**fixed, param_x: float(x), param_y: float(y)})
         # designs are built block by block (a million LegDesign objects would not fit)
         designs = _iter_designs(base, param_x, xs, param_y, ys, fixed)
-        for start in range(0, nx * ny, DESIGN_BLOCK):
-            block = list(itertools.islice(designs, DESIGN_BLOCK))
+        for start in range(0, nx * ny, block_size):
+            block = list(itertools.islice(designs, block_size))
             res = evaluate(block, w, **kw)
             if values is None:
                 joints = res.joints
@@ -374,6 +381,17 @@ def plot_design_map(df: pd.DataFrame, path, *, omegas=None, x: str | None = None
     fmt = p.suffix.lower().lstrip(".")
     if fmt not in PLOT_FORMATS:
         raise OutputError(f"plot: must end in .png or .svg, got {str(path)!r}")
+    return Path(atomic_write(p, design_map_figure_bytes(df, fmt, omegas=omegas, x=x, y=y, metric=metric,
+                                                        title=title)))
+
+
+def design_map_figure_bytes(df: pd.DataFrame, fmt: str = "png", *, omegas=None, x: str | None = None,
+                            y: str | None = None, metric: str | None = None, title: str | None = None) -> bytes:
+    """:func:`draw_design_map` rendered to PNG or SVG bytes (deterministic)."""
+    import matplotlib.pyplot as plt
+
+    if fmt not in PLOT_FORMATS:
+        raise OutputError(f"plot: format must be png or svg, got {fmt!r}")
     fig = draw_design_map(df, omegas=omegas, x=x, y=y, metric=metric, title=title)
     try:
         buf = io.BytesIO()
@@ -381,7 +399,7 @@ def plot_design_map(df: pd.DataFrame, path, *, omegas=None, x: str | None = None
             fig.savefig(buf, format=fmt, metadata=SAVE_METADATA[fmt], dpi=110)
     finally:
         plt.close(fig)
-    return Path(atomic_write(p, buf.getvalue()))
+    return buf.getvalue()
 
 
 def design_map_frame_summary(df: pd.DataFrame) -> str:

@@ -56,11 +56,23 @@ def _check_engine(engine: str) -> str:
 
 def name_items(items: Item | Iterable[Item] | Mapping[str, Item]) -> list[tuple[str, Item]]:
     """Pair each input with a unique name (mapping keys, design names or URDF stems)."""
+    from exopin.exceptions import ParameterError
+    from exopin.leg.model import URDF_NAME
+
+    item_types = (LegDesign, LegModel, str, os.PathLike)
     if isinstance(items, Mapping):
-        pairs = [(str(k), v) for k, v in items.items()]
+        pairs = []
+        for k, v in items.items():
+            if not isinstance(k, str) or not URDF_NAME.match(k):
+                raise ParameterError(f"items: design name {k!r} is not allowed (1-128 characters from letters, "
+                                     "digits and _ . : / + -)")
+            pairs.append((k, v))
     else:
-        if isinstance(items, (LegDesign, LegModel, str, os.PathLike)):
+        if isinstance(items, item_types):
             items = [items]
+        if items is None or isinstance(items, (bytes, bytearray)) or not isinstance(items, Iterable):
+            raise ParameterError(f"items: must be a LegDesign, LegModel, URDF path, or a list or mapping of "
+                                 f"them, got {type(items).__name__}")
         pairs = []
         for it in items:
             if isinstance(it, LegDesign):
@@ -68,12 +80,18 @@ def name_items(items: Item | Iterable[Item] | Mapping[str, Item]) -> list[tuple[
             elif isinstance(it, LegModel):
                 pairs.append((it.name, it))
             else:
+                if not isinstance(it, (str, os.PathLike)):
+                    raise ParameterError(f"items: each must be a LegDesign, LegModel or URDF path, "
+                                         f"got {type(it).__name__}")
                 stem = os.path.basename(str(it))
                 for suf in (".urdf", ".xml", ".xacro"):
                     stem = stem.removesuffix(suf)
                 pairs.append((stem, it))
     seen: set[str] = set()
-    for name, _ in pairs:
+    for name, it in pairs:
+        if not isinstance(it, item_types):
+            raise ParameterError(f"items: {name!r} must be a LegDesign, LegModel or URDF path, "
+                                 f"got {type(it).__name__}")
         if name in seen:
             raise DesignError(f"design: the name {name!r} is used twice; give each design a unique name")
         seen.add(name)
@@ -120,7 +138,8 @@ class SweepResult:
 
 def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMPLES,
              derivative: str = "analytic", engine: str = "regressor",
-             progress: bool | None = None, db_reference=None) -> SweepResult:
+             progress: bool | None = None, db_reference=None, max_memory: float | None = None,
+             max_work: float | None = None) -> SweepResult:
     """Compute every metric of every design at every frequency.
 
     Args:
@@ -136,15 +155,35 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
             each design's own ideal (same masses and lengths, eq. 14). A design
             or model: that design's ideal for every design (the paper's figures
             compare every case with the standard ExoRoboWalker's ideal pendulum).
+        max_memory, max_work: limits of the estimate checked before any work
+            (:func:`exopin.limits.check_work`; default its documented limits).
+
+    Raises:
+        LimitError: if the work is estimated beyond the limits.
     """
+    from exopin.limits import check_work
+
     _check_engine(engine)
-    w = omega_grid(*DEFAULT_OMEGA) if omegas is None else np.asarray(
-        [check_omega(x) for x in np.atleast_1d(omegas)], dtype=float)
+    if omegas is None:
+        w = omega_grid(*DEFAULT_OMEGA)
+    else:
+        try:
+            raw = np.atleast_1d(np.asarray(omegas, dtype=float))
+        except (TypeError, ValueError):
+            raise TrajectoryError(f"omegas: must be numbers [rad/s], got {omegas!r}") from None
+        if raw.ndim != 1 or raw.size == 0:
+            raise TrajectoryError("omegas: give at least one frequency (a 1-D list of numbers [rad/s])")
+        w = np.asarray([check_omega(x) for x in raw], dtype=float)
     traj = PaperSwing() if trajectory is None else trajectory
+    if not hasattr(traj, "phase_samples"):
+        from exopin.exceptions import ParameterError
+
+        raise ParameterError(f"trajectory: must be a trajectory (e.g. PaperSwing()), got {type(traj).__name__}")
     n = check_samples(samples)
     pairs = name_items(items)
     if not pairs:
         raise DesignError("design: give at least one design or URDF")
+    check_work(len(pairs), len(w), n, max_memory=max_memory, max_work=max_work)
     phase = traj.phase_samples(n, derivative)
     nv = phase.q.shape[1]
     out = {m: np.empty((len(pairs), len(w), nv)) for m in METRICS}

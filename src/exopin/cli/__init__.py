@@ -180,6 +180,13 @@ class Common:
         p.add_argument("-o", "--output", required=required, help=help)
 
     @staticmethod
+    def add_limits(p: argparse.ArgumentParser) -> None:
+        """``--max-memory`` and ``--max-work``: the limits of the work estimate (README, Reliability)."""
+        from exopin.limits import add_work_options
+
+        add_work_options(p)
+
+    @staticmethod
     def add_quiet(p: argparse.ArgumentParser) -> None:
         """``-q/--quiet``: no progress bar."""
         p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")

@@ -91,7 +91,7 @@ def run(args) -> int:
     from exopin.dynamics.linear import linear_modes
     from exopin.analysis.modes import measure_modes, transparency_map
     from exopin.plots.freeswing import plot_swing, plot_transparency_map
-    from exopin.io import atomic_write, check_output_path, table_bytes, write_table
+    from exopin.io import atomic_write, plan_outputs, table_bytes
     from exopin.cli import Common
 
     png = None
@@ -100,31 +100,41 @@ def run(args) -> int:
             png = args.png
         elif args.output is not None:
             png = str(Path(args.output).with_suffix(".png"))
-    for path in (args.output, png, args.map, args.html):
-        if path is not None:
-            check_output_path(path)
+    map_csv = str(Path(args.map).with_suffix(".csv")) if args.map is not None else None
+    if args.map is not None and Path(args.map).suffix.lower() != ".png":
+        from exopin.exceptions import OutputError
+
+        raise OutputError(f"map: must end in .png (its table goes beside it as .csv), got {args.map!r}")
+    plan_outputs({"output": args.output, "png": png, "html": args.html, "map": args.map, "map table": map_csv},
+                 inputs={"URDF": args.urdf})
     leg = Common.leg_from_args(args)
     sw = free_swing(leg, args.release_deg, release=args.release, duration=args.duration, dt=args.dt,
                     coulomb=not args.no_coulomb, viscous=not args.no_viscous, rtol=args.rtol)
     lin = linear_modes(leg, damping=not args.no_viscous)
     meas = measure_modes(sw, modes=lin)
     df = sw.frame()
-    if args.output is None:
-        sys.stdout.write(table_bytes(df).decode())
-        sys.stderr.write(_summary(sw, lin, meas))
-    else:
-        write_table(df, args.output)
-        sys.stdout.write(_summary(sw, lin, meas))
+    # every output is rendered before the first is written (a kill leaves no mixed set)
+    files: list[tuple[str, bytes]] = []
+    csv = table_bytes(df)
+    if args.output is not None:
+        files.append((args.output, csv))
     if args.html is not None:
         from exopin.dynamics.forward import animation_frames
-        from exopin.viewer.scene import LegSwing, write_swing_html
+        from exopin.viewer.scene import LegSwing, swing_html
 
         t, q = animation_frames(sw)
-        write_swing_html(args.html, LegSwing(leg, t, q, label=f"{leg.name}: free swing"))
+        files.append((args.html, swing_html(LegSwing(leg, t, q, label=f"{leg.name}: free swing")).encode()))
     if png is not None:
-        atomic_write(png, _png_bytes(plot_swing(sw, lin)))
+        files.append((png, _png_bytes(plot_swing(sw, lin))))
     if args.map is not None:
         table = transparency_map(leg, release_deg=args.release_deg)
-        atomic_write(args.map, _png_bytes(plot_transparency_map(table, design=leg.design)))
-        write_table(table, str(Path(args.map).with_suffix(".csv")))
+        files.append((args.map, _png_bytes(plot_transparency_map(table, design=leg.design))))
+        files.append((map_csv, table_bytes(table, allow_nan=True)))
+    for path, data in files:
+        atomic_write(path, data)
+    if args.output is None:
+        sys.stdout.write(csv.decode())
+        sys.stderr.write(_summary(sw, lin, meas))
+    else:
+        sys.stdout.write(_summary(sw, lin, meas))
     return 0

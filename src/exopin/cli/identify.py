@@ -52,12 +52,10 @@ def run(args) -> int:
     from exopin.leg.design import EXOROBOWALKER
     from exopin.exceptions import IdentificationError
     from exopin.actuators.identify import identify
-    from exopin.io import check_output_path, write_table
+    from exopin.io import plan_outputs, write_table
     from exopin.leg.model import load_model
 
-    for path, what in ((args.output, "output"), (args.table, "table")):
-        if path is not None:
-            check_output_path(path, param=what)
+    plan_outputs({"output": args.output, "table": args.table}, inputs={"LOG": args.log, "base": args.base})
     if args.base is not None:
         if args.thigh is not None or args.shank is not None:
             raise IdentificationError("base: give either --base or --thigh/--shank, not both")

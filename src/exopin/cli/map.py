@@ -79,9 +79,13 @@ def _omega_list(text: str):
     from exopin.cli import number
 
     try:
-        return [number("rad/s")(s) for s in text.split(",")]
+        values = [number("rad/s")(s) for s in text.split(",")]
     except argparse.ArgumentTypeError as e:
         raise argparse.ArgumentTypeError(f"a comma-separated list of frequencies: {e}") from None
+    bad = [v for v in values if not (math.isfinite(v) and v > 0)]
+    if bad:
+        raise argparse.ArgumentTypeError(f"frequencies must be finite numbers > 0 rad/s, got {bad[0]!r}")
+    return values
 
 
 def add_parser(sub, common):
@@ -114,6 +118,7 @@ def add_parser(sub, common):
     p.add_argument("--plot-omega", type=_omega_list, metavar="W1,W2,...",
                    help="frequencies of the heat-map panels (nearest grid values; default 4 spread over the grid)")
     p.add_argument("--no-plot", action="store_true", help="write no figure")
+    common.add_limits(p)
     common.add_quiet(p)
     return p
 
@@ -122,9 +127,11 @@ def run(args) -> int:
     import sys
 
     from exopin.leg.design import EXOROBOWALKER
-    from exopin.analysis.designmap import design_map, optimum_table, plot_design_map
+    from pathlib import Path
+
+    from exopin.analysis.designmap import design_map, design_map_figure_bytes, optimum_table
     from exopin.exceptions import OutputError
-    from exopin.io import check_output_path, table_bytes, write_table
+    from exopin.io import atomic_write, plan_outputs, table_bytes
     from exopin.analysis.sweep import omega_grid
     from exopin.dynamics.trajectory import check_samples
 
@@ -132,33 +139,37 @@ def run(args) -> int:
 
     px, xs = parse_axis(args.x, label="x")
     py, ys = parse_axis(args.y, label="y")
-    out = check_output_path(args.output) if args.output is not None else None
+    out = Path(args.output) if args.output is not None else None
     plot = None
     if not args.no_plot:
         if args.plot is not None:
-            plot = check_output_path(args.plot, param="plot")
+            plot = Path(args.plot)
             if plot.suffix.lower() not in (".png", ".svg"):
                 raise OutputError(f"plot: must end in .png or .svg, got {args.plot!r}")
         elif out is not None:
             plot = out.with_suffix(".png")
     optimum_path = out.with_name(out.stem + "_optimum.csv") if out is not None else None
+    plan_outputs({"output": out, "optimum table": optimum_path, "plot": plot})
     grid = omega_grid(args.omega_min, args.omega_max, args.n_omega, spacing=args.spacing)
     base = EXOROBOWALKER.renamed(args.name) if getattr(args, "name", None) else EXOROBOWALKER
     df = design_map(px, xs, py, ys, grid, args.metric, base=base, fixed=Common.design_params(args),
                     best=args.best, trajectory=Common.trajectory_from_args(args),
                     samples=check_samples(args.samples), derivative=args.derivative, engine=args.engine,
-                    progress=False if args.quiet else None)
+                    progress=False if args.quiet else None, max_memory=args.max_memory,
+                    max_work=args.max_work)
     opt = optimum_table(df)
-    written = []
+    # every output is rendered before the first is written (a kill leaves no mixed set)
+    files: list[tuple[Path, bytes]] = []
+    if out is not None:
+        fmt = "parquet" if out.suffix.lower() in (".parquet", ".pq") else "csv"
+        files += [(out, table_bytes(df, fmt)), (optimum_path, table_bytes(opt))]
+    if plot is not None:
+        files.append((plot, design_map_figure_bytes(df, plot.suffix.lower().lstrip("."), omegas=args.plot_omega)))
     if out is None:
         sys.stdout.write(table_bytes(df).decode())
-    else:
-        write_table(df, out)
-        write_table(opt, optimum_path)
-        written += [str(out), str(optimum_path)]
-    if plot is not None:
-        plot_design_map(df, plot, omegas=args.plot_omega)
-        written.append(str(plot))
+    for path, data in files:
+        atomic_write(path, data)
+    written = [str(path) for path, _ in files]
     if written:
         print(f"wrote {', '.join(written)} ({len(xs)} {px} x {len(ys)} {py} x {len(grid)} omega)",
               file=sys.stderr if out is None else sys.stdout)

@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+STUDY_DESIGNS = 101
+"""Designs of Figs. 4-10 (for the work estimate)."""
+SENSITIVITY_DESIGNS = 24 * 8
+"""Designs the sensitivity tables evaluate (24 cases x the Fig. 8 and 10 designs)."""
+
 
 def add_parser(sub, common):
     p = sub.add_parser("reproduce", help="regenerate the paper's study (Figs. 4-10, claims, report)",
@@ -19,6 +24,7 @@ def add_parser(sub, common):
     p.add_argument("--no-sensitivity", action="store_true", help="skip the mass and phase sensitivity tables")
     p.add_argument("--freeswing", action="store_true",
                    help="add the free-swing section: simulated natural frequencies (~15 s)")
+    common.add_limits(p)
     common.add_quiet(p)
     return p
 
@@ -31,7 +37,18 @@ def run(args) -> int:
 
     from exopin.cli import Common
 
+    from exopin.exceptions import TrajectoryError
+    from exopin.limits import check_work
+    from exopin.paper.reproduce import MIN_OMEGAS
+
     check_output_dir(args.output, create=False)
+    samples = check_samples(args.samples)
+    if not MIN_OMEGAS <= args.n_omega <= 100_000:
+        raise TrajectoryError(f"n-omega: must be an integer in [{MIN_OMEGAS}, 100000] (the study locates "
+                              f"minima and bands on the grid), got {args.n_omega}")
+    grid = omega_grid(0.1, 10.0, args.n_omega)
+    check_work(STUDY_DESIGNS + (SENSITIVITY_DESIGNS if not args.no_sensitivity else 0), len(grid), samples,
+               max_memory=args.max_memory, max_work=args.max_work, what="study size")
     cfg = StudyConfig(base=Common.design_from_args(args), trajectory=Common.trajectory_from_args(args),
                       samples=check_samples(args.samples), omegas=omega_grid(0.1, 10.0, args.n_omega),
                       derivative=args.derivative, torque_metric=f"torque_{args.torque_stat}",

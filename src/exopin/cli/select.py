@@ -48,7 +48,7 @@ def run(args) -> int:
     from exopin.actuators.catalog import load_catalog
     from exopin.leg.design import EXOROBOWALKER
     from exopin.exceptions import DesignError
-    from exopin.io import check_output_path
+    from exopin.io import plan_outputs
     from exopin.actuators.selection import Layout, parse_band, select
     from exopin.cli import Common
 
@@ -65,10 +65,10 @@ def run(args) -> int:
     band = parse_band(args.band)
     if args.top < 1:
         raise DesignError(f"top: must be a whole number >= 1, got {args.top}")
-    csv = check_output_path(args.output)
-    plot = None if args.no_plot else check_output_path(args.plot or csv.with_suffix(".png"), param="plot")
-    if plot is not None and Path(plot).resolve() == Path(csv).resolve():
-        raise DesignError("plot: must differ from the CSV output")
+    plot = None if args.no_plot else (args.plot or str(Path(args.output).with_suffix(".png")))
+    catalogs = {f"catalog {c!r}": c for c in (args.catalog or []) if c != "builtin"}
+    planned = plan_outputs({"output": args.output, "plot": plot}, inputs=catalogs)
+    csv, plot = planned["output"], planned.get("plot")
     base = EXOROBOWALKER.with_lengths(thigh=args.thigh, shank=args.shank)
     layout = Layout(base, knee_factor=args.knee_factor, knee_payload=args.knee_payload,
                     ankle_factor=args.ankle_factor, ankle_payload=args.ankle_payload)

@@ -17,6 +17,7 @@ def add_parser(sub, common):
     p.add_argument("--engine", choices=("regressor", "reference", "parallel"), default="regressor",
                    help="batched regressor engine (default) or the per-sample RNEA reference")
     common.add_output(p, help="CSV or Parquet (.parquet) to write (default: standard output)")
+    common.add_limits(p)
     common.add_quiet(p)
     return p
 
@@ -25,14 +26,18 @@ def run(args) -> int:
     import sys
 
     from exopin.exceptions import DesignError
-    from exopin.io import check_output_path, table_bytes, write_table
+    from exopin.io import plan_outputs, table_bytes, write_table
     from exopin.analysis.sweep import omega_grid, sweep
 
     from exopin.cli import Common
 
-    if args.output is not None:
-        check_output_path(args.output)
+    plan_outputs({"output": args.output}, inputs={f"URDF {u!r}": u for u in args.urdfs})
+    from exopin.dynamics.trajectory import check_samples
+    from exopin.limits import check_work
+
     grid = omega_grid(args.omega_min, args.omega_max, args.n_omega, spacing=args.spacing)
+    check_work(max(1, len(args.urdfs)), len(grid), check_samples(args.samples), max_memory=args.max_memory,
+               max_work=args.max_work)
     if args.urdfs:
         if Common.design_params(args):
             raise DesignError("design options: give either URDF files or design options, not both")
@@ -40,7 +45,8 @@ def run(args) -> int:
     else:
         items = [Common.design_from_args(args)]
     df = sweep(items, grid, trajectory=Common.trajectory_from_args(args), samples=args.samples,
-               derivative=args.derivative, engine=args.engine, progress=False if args.quiet else None)
+               derivative=args.derivative, engine=args.engine, progress=False if args.quiet else None,
+               max_memory=args.max_memory, max_work=args.max_work)
     if args.output is None:
         sys.stdout.write(table_bytes(df).decode())
     else:

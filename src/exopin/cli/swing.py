@@ -17,13 +17,12 @@ def add_parser(sub, common):
 def run(args) -> int:
     import sys
 
-    from exopin.io import check_output_path, table_bytes, write_table
+    from exopin.io import plan_outputs, table_bytes, write_table
     from exopin.analysis.sweep import swing_frame
 
     from exopin.cli import Common
 
-    if args.output is not None:
-        check_output_path(args.output)
+    plan_outputs({"output": args.output}, inputs={"URDF": args.urdf, "trajectory": args.trajectory})
     leg = Common.leg_from_args(args)
     samples = Common.samples_from_args(args)
     if samples.q.shape[1] == 2:

@@ -15,12 +15,12 @@ def add_parser(sub, common):
 
 
 def run(args) -> int:
-    from exopin.io import check_output_path
+    from exopin.io import plan_outputs
     from exopin.leg.urdf import render_urdf, write_urdf
 
+    plan_outputs({"output": args.output})
     design = common_design(args)
     if args.output is not None:
-        check_output_path(args.output)
         write_urdf(design, args.output, mujoco=not args.no_mujoco)
     else:
         sys.stdout.write(render_urdf(design, mujoco=not args.no_mujoco))

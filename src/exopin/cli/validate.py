@@ -38,7 +38,7 @@ def run(args) -> int:
 
     import pandas as pd
 
-    from exopin.io import atomic_write, check_output_path, write_table
+    from exopin.io import atomic_write, plan_outputs, write_table
     from exopin.crosscheck.mujoco import (
         DEFAULT_OMEGAS,
         ValidationError,
@@ -49,9 +49,7 @@ def run(args) -> int:
     )
     from exopin.cli import Common
 
-    for path in (args.output, args.report):
-        if path is not None:
-            check_output_path(path)
+    plan_outputs({"output": args.output, "report": args.report}, inputs={"URDF": args.urdf})
     if not (math.isfinite(args.tol) and 0 < args.tol <= 1):
         raise ValidationError(f"tol: must be a finite number in (0, 1], got {args.tol!r}")
     import_mujoco()

@@ -21,7 +21,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign
-from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_bytes
+from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_bytes, verify_digest
 from exopin.dynamics.trajectory import PaperSwing
 from exopin.leg.urdf import render_urdf
 from exopin.paper import report as rp
@@ -31,6 +31,8 @@ from exopin.paper.plot import draw, figure_bytes
 from exopin.paper.study import FigureData, StudyConfig, compute_figure, frequencies_table, study_markers
 
 MANIFEST = ".exopin-manifest.json"
+MIN_OMEGAS = 5
+"""Fewest frequencies of the study grid: minima and bands need neighbours."""
 SENSITIVITY_MASSES = (0.5, 1.0, 1.5, 2.0)
 SENSITIVITY_PHASES = (0.0, 90.0, 180.0, 270.0)
 HEADLINE_IDS = ("fig10-power-max-hip", "fig10-power-max-knee", "fig10-torque-max-hip", "fig10-torque-max-knee",
@@ -81,9 +83,46 @@ def sensitivity_phase(cfg: StudyConfig, phases=SENSITIVITY_PHASES) -> pd.DataFra
 
 def _manifest(folder: Path) -> dict:
     try:
-        return json.loads((folder / MANIFEST).read_text())
+        data = json.loads((folder / MANIFEST).read_text())
     except (OSError, ValueError):
         return {}
+    if not isinstance(data, dict) or not isinstance(data.get("files", {}), dict):
+        return {}
+    return data
+
+
+def planned_files(folder: Path, cfg: StudyConfig, *, sensitivity: bool = True,
+                  freeswing: bool = False) -> list[Path]:
+    """Every file :func:`reproduce` writes into ``folder`` (checked before any work)."""
+    specs = all_figures(cfg.base)
+    names = [f"{spec.key}.{x}" for spec in specs for x in ("csv", "png", "svg")]
+    names += ["claims.csv", "frequencies.csv", "report.md", "report.html", MANIFEST]
+    if sensitivity:
+        names += ["sensitivity_masses.csv", "sensitivity_phase.csv"]
+    if freeswing:
+        names += ["freeswing.png", "freeswing_trends.csv"]
+    cases = {case.design.name for spec in specs for case in (spec.cases if spec.kind == "curves" else ())}
+    return [folder / n for n in names] + [folder / "urdf" / f"{c}.urdf" for c in sorted(cases)]
+
+
+def check_planned(folder: Path, cfg: StudyConfig, *, sensitivity: bool = True, freeswing: bool = False) -> None:
+    """Refuse before any work if an output of :func:`reproduce` cannot be written (a folder in its
+    place, ``urdf`` being a file, a name too long)."""
+    from exopin.exceptions import OutputError
+    from exopin.io import check_output_path
+
+    urdf_dir = folder / "urdf"
+    if urdf_dir.exists() and not urdf_dir.is_dir():
+        raise OutputError(f"outdir: {str(urdf_dir)!r} is a file, expected the folder of the case URDFs")
+    for path in planned_files(folder, cfg, sensitivity=sensitivity, freeswing=freeswing):
+        if path.parent == urdf_dir and not urdf_dir.exists():
+            continue
+        check_output_path(path, param="outdir")
+
+
+def _verified(manifest: dict, key: str, path: Path) -> bool:
+    """True if the manifest records ``path`` with its current size and hash (a truncated file is redone)."""
+    return verify_digest(path, manifest.get("files", {}).get(key))
 
 
 def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER, config: StudyConfig | None = None,
@@ -103,10 +142,22 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
     Returns:
         Output name -> path.
     """
+    cfg = config or StudyConfig(base=base)
+    if not isinstance(cfg, StudyConfig):
+        from exopin.exceptions import ParameterError
+
+        raise ParameterError(f"config: must be a StudyConfig, got {type(cfg).__name__}")
+    if len(cfg.omegas) < MIN_OMEGAS:
+        from exopin.exceptions import ParameterError
+
+        raise ParameterError(f"config.omegas: needs at least {MIN_OMEGAS} frequencies, got {len(cfg.omegas)}")
+    folder = check_output_dir(outdir, create=False)
+    if folder.exists():
+        check_planned(folder, cfg, sensitivity=sensitivity, freeswing=freeswing)
     folder = check_output_dir(outdir)
     remove_stale_temps(folder)
-    cfg = config or StudyConfig(base=base)
     manifest = _manifest(folder)
+    manifest.setdefault("files", {})
     paths: dict[str, Path] = {}
     disable = (not progress) if progress is not None else None
     specs = all_figures(cfg.base)
@@ -116,16 +167,19 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
     for spec in specs:
         data = compute_figure(spec, cfg, markers)
         figures[spec.number] = data
-        csv = table_bytes(data.frame())
+        csv = table_bytes(data.frame(), allow_nan=True)
         # the plot depends on the panel statistics and the markers too, not only on the CSV
         plotted = f"{cfg.torque_metric}|{cfg.power_metric}|{markers.tolist()!r}".encode()
         digest = hashlib.sha256(csv + b"\0" + plotted).hexdigest()
         csv_path, png_path, svg_path = (folder / f"{spec.key}.{x}" for x in ("csv", "png", "svg"))
-        done = manifest.get(spec.key) == digest and png_path.is_file() and svg_path.is_file()
+        done = (manifest.get(spec.key) == digest and _verified(manifest, png_path.name, png_path)
+                and _verified(manifest, svg_path.name, svg_path))
         if not done:
             fig = draw(data, cfg)
-            atomic_write(png_path, figure_bytes(fig, "png"))
-            atomic_write(svg_path, figure_bytes(fig, "svg"))
+            for path, fmt in ((png_path, "png"), (svg_path, "svg")):
+                raw = figure_bytes(fig, fmt)
+                atomic_write(path, raw)
+                manifest["files"][path.name] = {"size": len(raw), "sha256": hashlib.sha256(raw).hexdigest()}
             plt.close(fig)
         _write_if_changed(csv_path, csv)
         manifest[spec.key] = digest
@@ -151,7 +205,7 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         tables["sensitivity_phase.csv"] = sensitivity_phase(cfg)
         bar.update(1)
     for name, df in tables.items():
-        _write_if_changed(folder / name, table_bytes(df))
+        _write_if_changed(folder / name, table_bytes(df, allow_nan=True))
         paths[name] = folder / name
 
     title, blocks = report_blocks(cfg, figures, tables)
@@ -162,7 +216,7 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         _write_if_changed(folder / "freeswing.png", figure_bytes(section.figure, "png"))
         plt.close(section.figure)
         for name, df in section.tables.items():
-            _write_if_changed(folder / f"freeswing_{name}.csv", table_bytes(df))
+            _write_if_changed(folder / f"freeswing_{name}.csv", table_bytes(df, allow_nan=True))
         blocks += [rp.Block("markdown", section.markdown),
                    rp.Block("figure", "freeswing.png", caption="Simulated vs linearised natural frequencies "
                                                               "of the unpowered leg (Figs. 5 and 7 trends).")]

@@ -1,0 +1,161 @@
+"""Work and memory estimates, checked before any heavy work, and the documented limits.
+
+A command estimates the size of what it is asked to do from its inputs alone
+(designs x frequencies x samples, files to write, rows of a log, size of a
+page) and refuses work beyond a limit with a message that gives the estimate
+and the option that raises the limit. Within the limits, memory stays bounded
+by blocking (:func:`design_block`).
+
+The memory model is measured on the regressor engine (see the README's
+"Reliability and limits"): about :data:`BASE_MEMORY` for the interpreter and
+libraries, :data:`BYTES_PER_SAMPLE` per sample of the period (the cached
+regressor basis and the trajectory), and :data:`BYTES_PER_DESIGN_SAMPLE` per
+design x sample of one block of designs evaluated together.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from exopin.exceptions import LimitError, ParameterError
+
+GIB = 1 << 30
+MIB = 1 << 20
+
+DEFAULT_MAX_MEMORY = 4 * GIB
+"""Largest estimated peak memory of one command (``--max-memory``)."""
+DEFAULT_MAX_WORK = 2e10
+"""Largest number of design x frequency x sample evaluations of one command (``--max-work``);
+about ten minutes of the regressor engine on one core."""
+DEFAULT_MAX_FILES = 10_000
+"""Most files ``exopin variants`` writes in one run (``--max-files``)."""
+MAX_GRID_VALUES = 10_000
+"""Most values of one parameter of a variants grid."""
+MAX_GRID_FILE_BYTES = 1_000_000
+"""Largest variants TOML file."""
+MAX_LOG_ROWS = 2_000_000
+"""Most rows of an identification log (``identify --max-rows``)."""
+MAX_PAGE_SAMPLES = 20_000
+"""Most animation frames (samples) of one design on a viewer page (about 14 MB of page per 20,000)."""
+MAX_URDF_LINKS = 1_000
+"""Most ``<link>`` elements of a URDF (checked before Pinocchio parses it)."""
+MAX_URDF_DEPTH = 200
+"""Longest chain of joints from the root link of a URDF."""
+
+BASE_MEMORY = 300 * MIB
+BYTES_PER_SAMPLE = 2_000
+BYTES_PER_DESIGN_SAMPLE = 160
+BLOCK_MEMORY = 512 * MIB
+"""Memory one block of designs may take (:func:`design_block`)."""
+BASIS_COST = 100
+"""Work of building the regressor basis, per sample and block, in evaluation units."""
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """The size of a computation: evaluations and peak memory [bytes]."""
+
+    work: float
+    memory: float
+
+    def describe(self) -> str:
+        return f"{self.work:.3g} evaluations, about {format_bytes(self.memory)} of memory"
+
+
+def format_bytes(n: float) -> str:
+    """``n`` bytes as ``1.5 GB``-style text (powers of 1024)."""
+    for unit, size in (("GB", GIB), ("MB", MIB), ("kB", 1024)):
+        if n >= size:
+            return f"{n / size:.3g} {unit}"
+    return f"{int(n)} B"
+
+
+_SIZE = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*([kKmMgGtT]?)i?[bB]?\s*$")
+_SCALE = {"": 1, "k": 1024, "m": MIB, "g": GIB, "t": 1024 * GIB}
+
+
+def parse_size(text: str) -> int:
+    """``4GB``, ``512M``, ``2.5g`` or plain bytes -> bytes (powers of 1024).
+
+    Raises:
+        ParameterError: for anything else, or a size below 1 MB.
+    """
+    m = _SIZE.match(str(text))
+    if not m:
+        raise ParameterError(f"max-memory: must be a size such as 4GB or 512MB, got {text!r}")
+    n = float(m.group(1)) * _SCALE[m.group(2).lower()]
+    if not math.isfinite(n) or n < MIB:
+        raise ParameterError(f"max-memory: must be at least 1MB, got {text!r}")
+    return int(n)
+
+
+def design_block(samples: int, *, budget: int = BLOCK_MEMORY, largest: int = 4096) -> int:
+    """How many designs to evaluate together so one block stays within ``budget`` bytes."""
+    return max(1, min(largest, budget // max(1, samples * BYTES_PER_DESIGN_SAMPLE)))
+
+
+def estimate(designs: int, omegas: int, samples: int) -> Estimate:
+    """The work and peak memory of evaluating ``designs`` x ``omegas`` at ``samples`` per period."""
+    block = design_block(samples)
+    blocks = math.ceil(designs / block)
+    work = float(designs) * omegas * samples + blocks * samples * BASIS_COST
+    memory = BASE_MEMORY + samples * BYTES_PER_SAMPLE + min(designs, block) * samples * BYTES_PER_DESIGN_SAMPLE
+    return Estimate(work, memory)
+
+
+def check_work(designs: int, omegas: int, samples: int, *, max_memory: float | None = None,
+               max_work: float | None = None, what: str = "work") -> Estimate:
+    """Refuse, before any work, a computation beyond ``max_work`` evaluations or ``max_memory`` bytes.
+
+    Raises:
+        LimitError: giving the estimate and the option that raises the limit.
+    """
+    est = estimate(designs, omegas, samples)
+    mm = DEFAULT_MAX_MEMORY if max_memory is None else max_memory
+    mw = DEFAULT_MAX_WORK if max_work is None else max_work
+    size = f"{designs} designs x {omegas} frequencies x {samples} samples"
+    if est.memory > mm:
+        raise LimitError(f"{what}: {size} needs about {format_bytes(est.memory)} of memory, above the limit "
+                         f"of {format_bytes(mm)}; use fewer samples, or raise it with --max-memory")
+    if est.work > mw:
+        raise LimitError(f"{what}: {size} is {est.work:.3g} evaluations, above the limit of {mw:.3g} "
+                         "(about ten minutes); use fewer samples or frequencies, or raise it with --max-work")
+    return est
+
+
+def check_count(n: int, limit: int, *, what: str, option: str) -> int:
+    """Refuse ``n`` above ``limit`` with a message naming the option that raises it."""
+    if n > limit:
+        raise LimitError(f"{what}: {n:,} is above the limit of {limit:,}; raise it with {option}")
+    return n
+
+
+def add_work_options(p) -> None:
+    """``--max-memory`` and ``--max-work`` on a command's parser."""
+    p.add_argument("--max-memory", type=_size_arg, default=None, metavar="SIZE",
+                   help=f"refuse work estimated above this peak memory ({format_bytes(DEFAULT_MAX_MEMORY)})")
+    p.add_argument("--max-work", type=_work_arg, default=None, metavar="N",
+                   help=f"refuse more than N design x frequency x sample evaluations ({DEFAULT_MAX_WORK:g})")
+
+
+def _size_arg(text: str) -> int:
+    import argparse
+
+    try:
+        return parse_size(text)
+    except ParameterError as e:
+        raise argparse.ArgumentTypeError(str(e).split(": ", 1)[1]) from None
+
+
+def _work_arg(text: str) -> float:
+    import argparse
+
+    try:
+        x = float(text)
+    except ValueError:
+        x = math.nan
+    if not (math.isfinite(x) and x >= 1):
+        raise argparse.ArgumentTypeError(f"must be a number >= 1, got {text!r}")
+    return x
