@@ -7,16 +7,44 @@ import math
 from exopin.exceptions import ParameterError
 
 
+def is_real(value) -> bool:
+    """True for a real number (int, float, NumPy scalar or 0-d array), False for bool, text and the rest."""
+    import numbers
+
+    import numpy as np
+
+    if isinstance(value, (bool, np.bool_)):
+        return False
+    if isinstance(value, np.ndarray):
+        return value.ndim == 0 and value.dtype.kind in "iuf"
+    return isinstance(value, numbers.Real)
+
+
+def _type_error(error: type[Exception]) -> type[Exception]:
+    """``error`` combined with ``TypeError`` (so ``except TypeError`` and ``except error`` both work)."""
+    if issubclass(error, TypeError):
+        return error
+    cached = _TYPE_ERRORS.get(error)
+    if cached is None:
+        cached = type(error.__name__, (error, TypeError), {"__module__": error.__module__,
+                                                             "__doc__": error.__doc__})
+        _TYPE_ERRORS[error] = cached
+    return cached
+
+
+_TYPE_ERRORS: dict[type, type] = {}
+
+
 def check_number(value, *, param: str, unit: str, low: float, high: float, low_open: bool = True,
                  error: type[Exception] = ParameterError) -> float:
     """``value`` as a float in ``(low, high]`` (``[low, high]`` with ``low_open=False``), else ``error``."""
     lo = "(" if low_open else "["
     accepted = f"a finite number in {lo}{low:g}, {high:g}] {unit}".rstrip()
-    if isinstance(value, bool):
-        raise error(f"{param}: must be {accepted}, got {value!r}")
+    if not is_real(value):
+        raise (_type_error(error))(f"{param}: must be {accepted}, got {value!r}")
     try:
         x = float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise error(f"{param}: must be {accepted}, got {value!r}") from None
     ok = math.isfinite(x) and x <= high and (x > low if low_open else x >= low)
     if not ok:

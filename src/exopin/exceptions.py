@@ -17,11 +17,15 @@ class DesignError(ExopinError, ValueError):
     """A design parameter is outside its accepted range."""
 
 
+class DesignTypeError(DesignError, TypeError):
+    """A design parameter is of the wrong type (a text where a number belongs)."""
+
+
 class FrictionError(DesignError):
     """A gear ratio is outside the validity domain of the friction law."""
 
 
-class URDFError(ExopinError):
+class URDFError(ExopinError, ValueError):
     """A URDF cannot be read, is unsafe, or lacks what is needed."""
 
 
@@ -37,12 +41,16 @@ class CatalogError(ExopinError, ValueError):
     """An actuator catalog entry is invalid."""
 
 
-class IdentificationError(ExopinError):
+class IdentificationError(ExopinError, ValueError):
     """A log cannot identify the requested parameters."""
 
 
 class ParameterError(ExopinError, ValueError):
     """A function argument is of the wrong type or outside its accepted range."""
+
+
+class ParameterTypeError(ParameterError, TypeError):
+    """A function argument is of the wrong type (both a ``ValueError`` and a ``TypeError``)."""
 
 
 class SimulationError(ExopinError, ValueError):

@@ -134,13 +134,17 @@ def parse_quantity(value: Any, kind: str, *, where: _Where, fld: str) -> float:
     if isinstance(value, (int, float)):
         x = float(value)
     elif isinstance(value, str):
-        m = _NUMBER_UNIT.match(value)
-        if not m:
-            raise where.err(fld, f"must be a number or '<number> <unit>', got {value!r}")
-        x = float(m.group(1))
-        unit = m.group(2)
+        from exopin.units import QuantityError, normalise_unit, split_quantity
+
+        try:
+            x, unit = split_quantity(value)
+        except QuantityError as e:
+            msg = str(e)
+            if msg.startswith("must be a number,"):
+                msg = f"must be a number or '<number> <unit>', got {value!r}"
+            raise where.err(fld, msg) from None
         if unit:
-            key = re.sub(r"[\s*.\u00b7]", "", unit)
+            key = normalise_unit(unit)
             if key not in scales:
                 raise where.err(fld, f"unknown unit {unit!r} (accepted: {_UNIT_LABELS[kind]})")
             x *= scales[key]

@@ -30,8 +30,6 @@ _UNIT_SCALE = {
     "s": {"s": 1.0},
     "": {},
 }
-_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:nan|inf|infinity))\s*(\S*)\s*$",
-                     re.IGNORECASE)
 
 
 def number(unit: str = "", *, integer: bool = False):
@@ -41,17 +39,18 @@ def number(unit: str = "", *, integer: bool = False):
     refused. The range is checked by the library (exit status 1).
     """
     def parse(text: str) -> float | int:
-        m = _NUMBER.match(text)
-        if not m:
-            kind = f" (optionally with a unit: {', '.join(_UNIT_SCALE[unit])})" if _UNIT_SCALE[unit] else ""
-            raise argparse.ArgumentTypeError(f"must be a {'whole ' if integer else ''}number{kind}, got {text!r}")
-        value, suffix = float(m.group(1)), m.group(2)
-        if suffix:
-            scales = _UNIT_SCALE[unit]
-            if suffix not in scales:
-                accepted = ", ".join(scales) if scales else "none (a plain number)"
-                raise argparse.ArgumentTypeError(f"unit {suffix!r} not accepted; units: {accepted}")
-            value *= scales[suffix]
+        from exopin.units import QuantityError, quantity
+
+        try:
+            value = quantity(text, _UNIT_SCALE[unit])
+        except QuantityError as e:
+            msg = str(e)
+            if msg.startswith("must be a number,") and _UNIT_SCALE[unit]:
+                msg = (f"must be a {'whole ' if integer else ''}number (optionally with a unit: "
+                       f"{', '.join(_UNIT_SCALE[unit])}), got {text!r}")
+            elif integer and msg.startswith("must be a number,"):
+                msg = f"must be a whole number, got {text!r}"
+            raise argparse.ArgumentTypeError(msg) from None
         if integer:
             if not math.isfinite(value) or value != int(value):
                 raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}")

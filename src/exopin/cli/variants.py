@@ -43,6 +43,8 @@ def add_parser(sub, common):
     p.add_argument("--no-friction", action="store_true", help="every variant without friction")
     p.add_argument("--no-inertia", action="store_true", help="every variant with Je = 0")
     p.add_argument("-o", "--output", required=True, help="folder to write the URDFs and index.csv into")
+    p.add_argument("--max-files", type=number(integer=True), default=None, metavar="N",
+                   help="refuse grids of more than N files (10000)")
     common.add_quiet(p)
     return p
 
@@ -60,6 +62,7 @@ def run(args) -> int:
         grid["inertia"] = [False]
     if not grid:
         raise DesignError("grid: give at least one parameter list (e.g. --ratio 30,50,80) or --grid FILE")
-    index = write_variants(grid, args.output, progress=False if args.quiet else None)
+    index = write_variants(grid, args.output, progress=False if args.quiet else None,
+                           max_files=args.max_files)
     print(f"wrote {len(index)} URDFs and index.csv to {args.output}")
     return 0

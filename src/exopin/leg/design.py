@@ -70,11 +70,15 @@ def check_number(value: Any, *, param: str, unit: str, low: float = 0.0, high: f
     """
     lo_bracket = "[" if allow_zero else "("
     accepted = f"a finite number in {lo_bracket}{low:g}, {high:g}] {unit}".rstrip()
-    if isinstance(value, bool):
-        raise DesignError(f"{param}: must be {accepted}, got {value!r}")
+    from exopin.checks import is_real
+
+    if not is_real(value):
+        from exopin.exceptions import DesignTypeError
+
+        raise DesignTypeError(f"{param}: must be {accepted}, got {value!r}")
     try:
         x = float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise DesignError(f"{param}: must be {accepted}, got {value!r}") from None
     ok = math.isfinite(x) and x <= high and (x >= low if allow_zero else x > low)
     if not ok:

@@ -61,10 +61,17 @@ class FrictionLaw:
         Raises:
             FrictionError: if N is not finite or ``b(N) <= 0``.
         """
+        from exopin.checks import is_real
+
+        if not is_real(ratio):
+            from exopin.exceptions import DesignTypeError
+
+            raise DesignTypeError(f"{param}: gear ratio must be a finite number > {self.min_ratio:.6g}, "
+                                  f"got {ratio!r}")
         n = float(ratio)
         if not math.isfinite(n) or n <= self.min_ratio:
             raise FrictionError(
-                f"{param}: gear ratio must be a finite number > {self.min_ratio:.2f} "
+                f"{param}: gear ratio must be a finite number > {self.min_ratio:.6g} "
                 f"(where b(N) > 0 in eq. 2), got {ratio!r}"
             )
         lo, hi = PAPER_RATIO_RANGE

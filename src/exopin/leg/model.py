@@ -163,6 +163,10 @@ class LegModel:
         Raises:
             TrajectoryError: if the model does not have exactly two 1-DoF joints.
         """
+        if self.model.nv == 2 and self.model.nq != 2:
+            raise TrajectoryError(f"urdf: the paper's swing needs two revolute joints (hip, knee); "
+                                  f"{self.name or 'this URDF'} has a continuous joint "
+                                  f"({', '.join(self.joint_names)}): make it revolute with limits")
         if self.model.nv != 2 or self.model.nq != 2:
             raise TrajectoryError(
                 f"urdf: the paper's swing needs exactly two revolute joints (hip, knee); "
@@ -171,29 +175,80 @@ class LegModel:
             )
 
 
-def load_model(source: str | os.PathLike[str] | LegDesign, *, name: str | None = None) -> LegModel:
+def _build_quietly(text: str) -> pin.Model:
+    """``pin.buildModelFromXML`` with the parser's own stderr lines captured (reported in one line)."""
+    import sys
+    import tempfile
+
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except OSError:  # no usable stderr: nothing to silence
+        saved = None
+    if saved is None:
+        return pin.buildModelFromXML(text)
+    with tempfile.TemporaryFile() as cap:
+        os.dup2(cap.fileno(), 2)
+        try:
+            model = pin.buildModelFromXML(text)
+            failure = None
+        except Exception as e:  # noqa: BLE001 - reported below, as one line
+            model, failure = None, e
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        cap.seek(0)
+        said = [ln.strip() for ln in cap.read(4096).decode("utf-8", "replace").splitlines() if ln.strip()]
+    if failure is not None:
+        msg = str(failure).strip().splitlines()[0] if str(failure).strip() else type(failure).__name__
+        raise URDFError(f"URDF: Pinocchio cannot build a model: {msg}")
+    if said:
+        raise URDFError(f"URDF: the URDF parser reports: {said[0][:200]}")
+    return model
+
+
+def load_model(source: str | os.PathLike[str] | LegDesign, *, name: str | None = None,
+               check_ranges: bool = True) -> LegModel:
     """Build a :class:`LegModel` from a URDF path, URDF text or a design.
 
     The XML is parsed safely first (no entities, no external references) and
-    checked to be a tree; then Pinocchio builds the model, and each joint's
-    reflected inertia from its transmission becomes ``model.armature``.
+    checked to be a tree within the size limits, its numbers finite and (with
+    ``check_ranges``) in the human-scale ranges of :mod:`exopin.leg.ranges`; then
+    Pinocchio builds the model, and each joint's reflected inertia from its
+    transmission becomes ``model.armature``. An ``<exopin:design>`` record must
+    agree with the links.
 
     Raises:
-        URDFError: for unreadable, unsafe or malformed URDFs.
+        URDFError: for unreadable, unsafe, malformed or implausible URDFs.
+        ParameterError: if ``source`` is not a path, URDF text or a design.
     """
+    from exopin.exceptions import ParameterTypeError
+    from exopin.leg import ranges
+
     if isinstance(source, LegDesign):
         text, stem = render_urdf(source), source.name
+        own = True
     else:
+        if isinstance(source, bytes) or not isinstance(source, (str, os.PathLike)):
+            raise ParameterTypeError(f"source: must be a URDF path, URDF text or a LegDesign, "
+                                     f"got {type(source).__name__}")
         text, stem = read_urdf_text(source)
+        own = False
+    if name is not None and not isinstance(name, str):
+        raise ParameterTypeError(f"name: must be a str, got {type(name).__name__}")
     root = parse_xml(text)
+    if root.tag == "robot":
+        ranges.check_size(root)
     check_structure(root)
-    try:
-        model = pin.buildModelFromXML(text)
-    except Exception as e:
-        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise URDFError(f"URDF: Pinocchio cannot build a model: {msg}") from None
+    if not own:
+        ranges.check_values(root, check_ranges=check_ranges)
+    model = _build_quietly(text)
     design = design_from_root(root)
     trans = read_transmissions(root)
+    if not own:
+        ranges.check_transmissions(trans, check_ranges=check_ranges)
+        if design is not None:
+            ranges.check_record(model, design)
     names = []
     ratio = np.ones(model.nv)
     for jid in range(1, model.njoints):

@@ -95,23 +95,46 @@ def parse_grid(spec: Mapping[str, Any]) -> dict[str, list[Any]]:
     A value may be a list, a scalar, or a table ``{start, stop, num}`` (linear,
     end points included) or ``{start, stop, num, log = true}``.
     """
+    from exopin.limits import MAX_GRID_VALUES
+
+    if not isinstance(spec, Mapping):
+        raise DesignError(f"grid: must be a mapping of parameter -> values, got {type(spec).__name__}")
     grid: dict[str, list[Any]] = {}
     for key, raw in spec.items():
         if key not in PARAMETERS:
             raise DesignError(f"{key}: unknown design parameter; known: {', '.join(PARAMETERS)}")
         if isinstance(raw, Mapping):
+            extra = sorted(set(raw) - {"start", "stop", "num", "log"})
+            if extra:
+                raise DesignError(f"{key}: unknown key {extra[0]!r} in a range; a range has start, stop, num "
+                                  "and optionally log")
+            num = raw.get("num")
+            if isinstance(num, float) and num.is_integer():
+                num = int(num)
+            if isinstance(num, bool) or not isinstance(num, int):
+                raise DesignError(f"{key}: num must be an integer in [1, {MAX_GRID_VALUES}], got {num!r}")
             try:
-                a, b, num = float(raw["start"]), float(raw["stop"]), int(raw["num"])
+                a, b = float(raw["start"]), float(raw["stop"])
             except (KeyError, TypeError, ValueError):
-                raise DesignError(f"{key}: a range needs numeric start, stop and an integer num") from None
-            if not (1 <= num <= 10000) or not (math.isfinite(a) and math.isfinite(b)):
-                raise DesignError(f"{key}: a range needs finite start/stop and num in [1, 10000]")
+                raise DesignError(f"{key}: a range needs numeric start and stop, got {dict(raw)!r}") from None
+            if isinstance(raw["start"], bool) or isinstance(raw["stop"], bool):
+                raise DesignError(f"{key}: a range needs numeric start and stop, got {dict(raw)!r}")
+            if not (1 <= num <= MAX_GRID_VALUES) or not (math.isfinite(a) and math.isfinite(b)):
+                raise DesignError(f"{key}: a range needs finite start/stop and num in [1, {MAX_GRID_VALUES}], "
+                                  f"got start {a!r}, stop {b!r}, num {num!r}")
+            log = raw.get("log", False)
+            if not isinstance(log, bool):
+                raise DesignError(f"{key}: log must be true or false, got {log!r}")
+            if log and (a <= 0 or b <= 0):
+                raise DesignError(f"{key}: a log range needs start > 0 and stop > 0, got {a!r} and {b!r}")
             import numpy as np
-            vals = np.geomspace(a, b, num) if raw.get("log") else np.linspace(a, b, num)
+            vals = np.geomspace(a, b, num) if log else np.linspace(a, b, num)
             grid[key] = [float(v) for v in vals]
         elif isinstance(raw, Sequence) and not isinstance(raw, str):
             if not raw:
                 raise DesignError(f"{key}: needs at least one value")
+            if len(raw) > MAX_GRID_VALUES:
+                raise DesignError(f"{key}: at most {MAX_GRID_VALUES} values, got {len(raw)}")
             grid[key] = list(raw)
         else:
             grid[key] = [raw]
@@ -120,9 +143,13 @@ def parse_grid(spec: Mapping[str, Any]) -> dict[str, list[Any]]:
 
 def read_grid_toml(path: str | os.PathLike[str]) -> dict[str, list[Any]]:
     """Read a variants grid from TOML: a ``[grid]`` table (or top-level keys) of parameters."""
+    from exopin.limits import MAX_GRID_FILE_BYTES
+
     p = Path(path)
     if not p.is_file():
         raise DesignError(f"grid: file {str(p)!r} does not exist")
+    if p.stat().st_size > MAX_GRID_FILE_BYTES:
+        raise DesignError(f"grid: {str(p)!r} is {p.stat().st_size} bytes, larger than {MAX_GRID_FILE_BYTES}")
     try:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
@@ -137,7 +164,14 @@ def expand(grid: Mapping[str, list[Any]]) -> list[dict[str, Any]]:
 
 
 def build_variants(grid: Mapping[str, list[Any]], base: LegDesign = EXOROBOWALKER) -> list[tuple[dict[str, Any], LegDesign]]:
-    """Every design of the grid (validated before anything is written)."""
+    """Every design of the grid (validated before anything is written).
+
+    Each value is checked on its own first (a bad value answers at once, before
+    the product of the grid is built).
+    """
+    for key, values in grid.items():
+        for v in values:
+            apply_params(base, {key: v})
     out = []
     for params in expand(grid):
         d = apply_params(base, params)
@@ -147,7 +181,7 @@ def build_variants(grid: Mapping[str, list[Any]], base: LegDesign = EXOROBOWALKE
 
 def write_variants(grid: Mapping[str, list[Any]], outdir: str | os.PathLike[str], *,
                    base: LegDesign = EXOROBOWALKER, mujoco: bool = True,
-                   progress: bool | None = None) -> pd.DataFrame:
+                   progress: bool | None = None, max_files: int | None = None) -> pd.DataFrame:
     """Write one URDF per grid point into ``outdir`` plus ``index.csv``.
 
     Every design is validated before the first file is written. A file that
@@ -158,6 +192,11 @@ def write_variants(grid: Mapping[str, list[Any]], outdir: str | os.PathLike[str]
     Returns:
         The index: ``file``, the grid parameters, and the paper's symbols of each design.
     """
+    from exopin.limits import DEFAULT_MAX_FILES, check_count
+
+    count = math.prod(len(v) for v in grid.values())
+    check_count(count, DEFAULT_MAX_FILES if max_files is None else max_files, what="variants: grid of files",
+                option="--max-files")
     variants = build_variants(grid, base)
     folder = check_output_dir(outdir)
     remove_stale_temps(folder)

@@ -1,0 +1,76 @@
+"""The one quantity parser: ``"0.42"``, ``"420 mm"``, ``"1.5 kg"`` -> (number, unit text).
+
+Shared by the command line (:func:`exopin.cli.number`) and the actuator catalog
+(:func:`exopin.actuators.catalog.parse_quantity`); each maps the unit text to
+its own scale table. The messages say what is wrong with the number itself:
+hexadecimal (``0x10``), digit separators (``1_000``), NaN or infinity, or text
+that is no number, before any unit is looked at.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+from exopin.exceptions import ParameterError
+
+
+class QuantityError(ParameterError):
+    """A text is not a number with an optional unit (the message says why, without the parameter)."""
+
+
+_NUMBER = re.compile(r"^([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)$")
+_NONFINITE = re.compile(r"^[-+]?(?:nan|inf|infinity)$", re.IGNORECASE)
+_BASED = re.compile(r"^[-+]?0[xXoObB][0-9A-Fa-f_]*$")
+_SEPARATED = re.compile(r"^[-+]?\d[\d_]*_[\d_]*(?:\.[\d_]*)?(?:[eE][-+]?[\d_]+)?")
+
+
+def normalise_unit(unit: str) -> str:
+    """A unit's text without spaces, ``*``, ``.`` and ``·`` (``kg m^2`` -> ``kgm^2``)."""
+    return re.sub(r"[\s*.\u00b7]", "", unit)
+
+
+def split_quantity(text: str) -> tuple[float, str]:
+    """``text`` as ``(value, unit)``; ``unit`` is ``""`` for a plain number.
+
+    Raises:
+        QuantityError: for text that is no finite decimal number, saying why.
+    """
+    if not isinstance(text, str):
+        raise QuantityError(f"must be a number (text), got {type(text).__name__}")
+    t = text.strip()
+    if not t:
+        raise QuantityError("must be a number, got an empty string")
+    if _NONFINITE.match(t):
+        raise QuantityError(f"must be a finite number, got {text!r}")
+    if _BASED.match(t):
+        raise QuantityError(f"must be a decimal number, got {text!r} (hexadecimal, octal and binary are "
+                            "not accepted)")
+    if _SEPARATED.match(t):
+        raise QuantityError(f"must be a number without '_' digit separators, got {text!r}")
+    m = _NUMBER.match(t)
+    if not m:
+        raise QuantityError(f"must be a number, got {text!r}")
+    value = float(m.group(1))
+    if not math.isfinite(value):
+        raise QuantityError(f"must be a finite number, got {text!r} (too large for a float)")
+    return value, m.group(2).strip()
+
+
+def quantity(text: str, scales: dict[str, float], *, accepted: str | None = None) -> float:
+    """``text`` in SI units: its number times the scale of its unit (a plain number is SI already).
+
+    Raises:
+        QuantityError: for a bad number or a unit not in ``scales``.
+    """
+    value, unit = split_quantity(text)
+    if not unit:
+        return value
+    key = normalise_unit(unit)
+    if key not in scales:
+        shown = accepted if accepted is not None else (", ".join(scales) or "none (a plain number)")
+        raise QuantityError(f"unit {unit!r} not accepted; units: {shown}")
+    x = value * scales[key]
+    if not math.isfinite(x):
+        raise QuantityError(f"must be a finite number, got {text!r}")
+    return x
