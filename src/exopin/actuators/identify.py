@@ -199,13 +199,31 @@ def differentiate(t, q, segment, rule: str = "central") -> tuple[np.ndarray, np.
     return qd, qdd, valid
 
 
+LOG_MAGNITUDES = {"t": 1e9, "q": 1e3, "qd": 1e4, "qdd": 1e6, "tau": 1e6}
+"""Largest accepted |value| per column kind [s, rad, rad/s, rad/s^2, N m]: beyond these a log
+is not a bench recording (and its squares overflow the least-squares fit)."""
+
+
 def read_log(source: str | os.PathLike[str] | pd.DataFrame, *, derivative: str = "central",
-             gap_factor: float = 1.5) -> Log:
+             gap_factor: float = 1.5, max_rows: int | None = None) -> Log:
     """Read a log (CSV path or DataFrame) into a :class:`Log`.
 
+    Args:
+        max_rows: refuse longer logs (default :data:`exopin.limits.MAX_LOG_ROWS`); at most
+            that many rows are read.
+
     Raises:
-        IdentificationError: for a missing file or column, non-numeric or non-finite values.
+        IdentificationError: for a missing file or column, non-numeric or non-finite values,
+            values beyond :data:`LOG_MAGNITUDES`.
+        LimitError: for a log longer than ``max_rows``.
     """
+    from exopin.limits import MAX_LOG_ROWS, check_count
+
+    limit = MAX_LOG_ROWS if max_rows is None else int(max_rows)
+    if not (isinstance(source, (pd.DataFrame, str, os.PathLike)) and not isinstance(source, bytes)):
+        from exopin.exceptions import ParameterTypeError
+
+        raise ParameterTypeError(f"log: must be a CSV path or a DataFrame, got {type(source).__name__}")
     if derivative not in DERIVATIVE_RULES:
         raise IdentificationError(f"derivative: must be one of {', '.join(DERIVATIVE_RULES)}, got {derivative!r}")
     if not (isinstance(gap_factor, (int, float)) and math.isfinite(gap_factor) and gap_factor > 1):
@@ -220,10 +238,14 @@ def read_log(source: str | os.PathLike[str] | pd.DataFrame, *, derivative: str =
         if not p.is_file():
             raise IdentificationError(f"{_log_name(label)}: file does not exist")
         try:
-            df = pd.read_csv(p)
+            df = pd.read_csv(p, nrows=limit + 1)
         except Exception as e:  # noqa: BLE001 (pandas raises several types)
             msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
             raise IdentificationError(f"{_log_name(label)}: cannot be read as CSV: {msg}") from None
+    if len(df) > limit:
+        check_count(len(df) if isinstance(source, pd.DataFrame) else limit + 1, limit,
+                    what=f"{_log_name(label)}: rows" + ("" if isinstance(source, pd.DataFrame) else " (at least)"),
+                    option="--max-rows")
     cols = [str(c).strip() for c in df.columns]
     df = df.set_axis(cols, axis=1)
     for c in REQUIRED_COLUMNS:
@@ -243,6 +265,12 @@ def read_log(source: str | os.PathLike[str] | pd.DataFrame, *, derivative: str =
         if bad.any():
             raise IdentificationError(f"{_log_name(label)}: column {name!r} has a missing or non-finite value "
                                       f"at row {int(np.flatnonzero(bad)[0]) + 1}")
+        top = LOG_MAGNITUDES[name.split("_")[0]]
+        big = np.abs(x) > top
+        if big.any():
+            i = int(np.flatnonzero(big)[0])
+            raise IdentificationError(f"{_log_name(label)}: column {name!r} has |value| {abs(x[i]):.3g} at row "
+                                      f"{i + 1}, above {top:g} (not a bench log in SI units)")
         return x
 
     t = column("t")
@@ -437,7 +465,7 @@ def _excitation(log: Log, rows: np.ndarray, free: Sequence[str], deadband: float
 
 def identify(log: Log | str | os.PathLike[str] | pd.DataFrame, base: LegDesign = EXOROBOWALKER, *,
              fixed: Mapping[str, float] | None = None, deadband: float = 0.0, derivative: str = "central",
-             gap_factor: float = 1.5, name: str | None = None) -> Identification:
+             gap_factor: float = 1.5, name: str | None = None, max_rows: int | None = None) -> Identification:
     """Fit m1, m2, Je, tau_c and b of both joints to a log, for the lengths of ``base``.
 
     Args:
@@ -455,7 +483,12 @@ def identify(log: Log | str | os.PathLike[str] | pd.DataFrame, base: LegDesign =
     """
     from scipy.optimize import lsq_linear
 
-    lg = log if isinstance(log, Log) else read_log(log, derivative=derivative, gap_factor=gap_factor)
+    if not isinstance(base, LegDesign):
+        from exopin.exceptions import ParameterTypeError
+
+        raise ParameterTypeError(f"base: must be a LegDesign, got {type(base).__name__}")
+    lg = log if isinstance(log, Log) else read_log(log, derivative=derivative, gap_factor=gap_factor,
+                                                   max_rows=max_rows)
     fix = _check_fixed(fixed)
     if not (isinstance(deadband, (int, float)) and math.isfinite(deadband) and deadband >= 0):
         raise IdentificationError(f"deadband: must be a finite number >= 0 rad/s, got {deadband!r}")
@@ -522,7 +555,11 @@ def identify(log: Log | str | os.PathLike[str] | pd.DataFrame, base: LegDesign =
     Aw = As * w[:, None]
     dof = m - p
     sigma2 = float(np.sum((r * w) ** 2) / dof)
-    cov_s = sigma2 * np.linalg.inv(Aw.T @ Aw)
+    try:
+        cov_s = sigma2 * np.linalg.inv(Aw.T @ Aw)
+    except np.linalg.LinAlgError:
+        raise IdentificationError(f"{_log_name(lg.source)}: the fit is singular (the log cannot separate the "
+                                  "parameters); fix some of them (--fix NAME=VALUE)") from None
     cov_free = cov_s / np.outer(norms, norms)
     cov = np.zeros((len(PARAMETERS), len(PARAMETERS)))
     cov[np.ix_(fi, fi)] = cov_free

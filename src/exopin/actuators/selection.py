@@ -316,7 +316,7 @@ class Selection:
         if plot is not None:
             atomic_write(plot, self.png())
         if csv is not None:
-            write_table(self.table, csv)
+            write_table(self.table, csv, allow_nan=True)  # an empty cell: not in the catalog
 
 
 def _check_choice(value: str, choices, param: str) -> str:

@@ -256,6 +256,45 @@ def _catch_sigterm():
     return signal.signal(signal.SIGTERM, _on_sigterm)
 
 
+class _ClosedStream:
+    """Stands in for a standard stream that was closed at start-up (``exopin sweep >&-``):
+    writing to it is an input error (exit 1, one line on stderr), not an AttributeError."""
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def write(self, text: str) -> int:
+        from exopin.exceptions import OutputError
+
+        raise OutputError(f"output: standard {self.name} is closed; give -o FILE")
+
+    def flush(self) -> None:
+        pass
+
+    def isatty(self) -> bool:
+        return False
+
+    def fileno(self) -> int:
+        import io
+
+        raise io.UnsupportedOperation("closed standard stream")
+
+
+def _guard_streams() -> None:
+    if sys.stdout is None:
+        sys.stdout = _ClosedStream("output")
+    if sys.stderr is None:  # nowhere to report to: messages are dropped, the exit status still says
+        sys.stderr = _DroppedStream()
+
+
+class _DroppedStream(_ClosedStream):
+    def __init__(self):
+        super().__init__("error")
+
+    def write(self, text: str) -> int:
+        return len(text)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``exopin`` command.
 
@@ -264,6 +303,7 @@ def main(argv: list[str] | None = None) -> int:
     same cleanup as an error (no partial file, no temp file).
     """
     _SHOWN.clear()
+    _guard_streams()
     warnings.showwarning = _one_line_warning
     warnings.simplefilter("always", ExopinWarning)
     words = sys.argv[1:] if argv is None else list(argv)
@@ -284,6 +324,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"exopin {args.command}: {'terminated' if term else 'interrupted'}", file=sys.stderr)
         return 143 if term else 130
     except BrokenPipeError:
+        return 1
+    except MemoryError:
+        print(f"exopin {args.command}: error: out of memory; use fewer samples, designs or frequencies "
+              "(the README's 'Reliability and limits' lists the limits)", file=sys.stderr)
+        return 1
+    except RecursionError:
+        print(f"exopin {args.command}: error: the input is nested too deeply", file=sys.stderr)
         return 1
     finally:
         if previous is not None:

@@ -43,6 +43,8 @@ def add_parser(sub, common):
                    help="a time step above this times the median starts a new recording (1.5)")
     p.add_argument("--deadband", type=common.number("rad/s"), default=0.0,
                    help="leave out samples of a joint with |qd| below this [rad/s] (0)")
+    p.add_argument("--max-rows", type=common.number(integer=True), default=None, metavar="N",
+                   help="refuse logs of more than N rows (2000000)")
     p.add_argument("--fix", type=_fix, action="append", metavar="NAME=VALUE",
                    help="hold a parameter at a value instead of fitting it (repeatable), e.g. Je_knee=0.74")
     return p
@@ -67,7 +69,7 @@ def run(args) -> int:
         base = EXOROBOWALKER.with_lengths(thigh=args.thigh, shank=args.shank)
     fixed = dict(args.fix or [])
     result = identify(args.log, base, fixed=fixed, deadband=args.deadband, derivative=args.derivative,
-                      gap_factor=args.gap_factor, name=args.name)
+                      gap_factor=args.gap_factor, name=args.name, max_rows=args.max_rows)
     print(result.report(), end="")
     if args.table is not None:
         write_table(result.table(), args.table)

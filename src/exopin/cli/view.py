@@ -59,6 +59,12 @@ def _check_options(args) -> None:
         raise DesignError(f"duration: must be a finite number >= 0 s, got {args.duration!r}")
     if not (math.isfinite(args.start_timeout) and 0 < args.start_timeout <= 600):
         raise DesignError(f"start-timeout: must be a number in (0, 600] s, got {args.start_timeout!r}")
+    from exopin.exceptions import LimitError
+    from exopin.limits import MAX_PAGE_SAMPLES
+
+    if getattr(args, "samples", None) is not None and args.samples > MAX_PAGE_SAMPLES:
+        raise LimitError(f"samples: {args.samples} animation frames per design is above the limit of "
+                         f"{MAX_PAGE_SAMPLES} (a page of about {args.samples * 700 // 2**20} MB); give fewer --samples")
     if 1 + len(args.compare) > MAX_DESIGNS:
         raise DesignError(f"compare: at most {MAX_DESIGNS - 1} other designs, got {len(args.compare)}")
     if len(args.label) > 1 + len(args.compare):

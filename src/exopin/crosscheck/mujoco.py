@@ -154,6 +154,61 @@ class MujocoLeg:
     warnings: tuple[str, ...] = ()
 
 
+SOLREF_RANGES = ((1e-4, 10.0), (1e-3, 100.0))
+"""Accepted (time constant [s], damping ratio) of a standard ``solref`` (both > 0); a direct
+``solref`` gives (-stiffness, -damping), both < 0 and finite."""
+SOLIMP_RANGES = ((1e-4, 0.9999), (1e-4, 0.9999), (0.0, 10.0), (1e-4, 0.9999), (1.0, 10.0))
+"""Accepted (dmin, dmax, width [m or rad], midpoint, power) of ``solimp``; also dmin <= dmax."""
+
+
+def check_solref(solref) -> tuple[float, float] | None:
+    """Validate a friction-loss ``solref``: two finite numbers, standard (both > 0) or direct (both < 0).
+
+    Raises:
+        ValidationError: naming the value and the accepted ranges.
+    """
+    if solref is None:
+        return None
+    try:
+        vals = tuple(float(v) for v in solref)
+    except (TypeError, ValueError):
+        raise ValidationError(f"solref: must be two numbers (timeconst, dampratio), got {solref!r}") from None
+    if len(vals) != 2 or not all(np.isfinite(vals)):
+        raise ValidationError(f"solref: must be two finite numbers (timeconst, dampratio), got {solref!r}")
+    if vals[0] > 0 and vals[1] > 0:
+        for v, (lo, hi), what in zip(vals, SOLREF_RANGES, ("timeconst", "dampratio")):
+            if not lo <= v <= hi:
+                raise ValidationError(f"solref: {what} must be in [{lo:g}, {hi:g}], got {v!r}")
+        return vals
+    if vals[0] < 0 and vals[1] < 0:
+        return vals
+    raise ValidationError(f"solref: must be both > 0 (timeconst, dampratio) or both < 0 (-stiffness, "
+                          f"-damping), got {vals[0]:g} {vals[1]:g}")
+
+
+def check_solimp(solimp) -> tuple[float, ...] | None:
+    """Validate a friction-loss ``solimp``: five finite numbers in :data:`SOLIMP_RANGES`, dmin <= dmax.
+
+    Raises:
+        ValidationError: naming the value and its accepted range.
+    """
+    if solimp is None:
+        return None
+    names = ("dmin", "dmax", "width", "mid", "power")
+    try:
+        vals = tuple(float(v) for v in solimp)
+    except (TypeError, ValueError):
+        raise ValidationError(f"solimp: must be five numbers ({', '.join(names)}), got {solimp!r}") from None
+    if len(vals) != 5:
+        raise ValidationError(f"solimp: must be five numbers ({', '.join(names)}), got {solimp!r}")
+    for v, (lo, hi), what in zip(vals, SOLIMP_RANGES, names):
+        if not (np.isfinite(v) and lo <= v <= hi):
+            raise ValidationError(f"solimp: {what} must be a finite number in [{lo:g}, {hi:g}], got {v!r}")
+    if vals[0] > vals[1]:
+        raise ValidationError(f"solimp: dmin must be <= dmax, got {vals[0]:g} > {vals[1]:g}")
+    return vals
+
+
 def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
                solimp: tuple[float, ...] | None = None, kinematic_tol: float = 1e-9,
                seed: int = 0) -> MujocoLeg:
@@ -170,6 +225,7 @@ def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
         ValidationError: MuJoCo missing, the URDF does not compile, a joint is missing
             or not a hinge, or the engines disagree on the kinematics (order or sign).
     """
+    solref, solimp = check_solref(solref), check_solimp(solimp)
     mujoco = import_mujoco()
     import pinocchio as pin
 
@@ -635,6 +691,29 @@ def compare_swing(leg: LegModel, omegas=DEFAULT_OMEGAS, n: int = 256, *, traject
     checks: dict[float, CoulombCheck] = {}
     joints = leg.joint_names
     tau_c = leg.coulomb
+    mujoco = import_mujoco()
+    run_warnings: list[str] = []
+    previous = mujoco.get_mju_user_warning()
+    # runtime warnings too: MuJoCo's default handler prints each and appends it to
+    # MUJOCO_LOG.TXT in the working directory
+    mujoco.set_mju_user_warning(lambda msg: run_warnings.append(str(msg).strip()))
+    try:
+        rows, checks = _compare_loop(leg, omegas, n, traj, ml, joints, tau_c)
+    finally:
+        mujoco.set_mju_user_warning(previous)
+    if run_warnings:
+        raise ValidationError(f"MuJoCo warned {len(run_warnings)} times during mj_inverse (first: "
+                              f"{run_warnings[0][:120]}); check --solref/--solimp")
+    table = pd.DataFrame(rows)
+    agrees_d = bool(np.allclose(ml.read_damping, leg.viscous, rtol=1e-12, atol=0))
+    agrees_f = bool(np.allclose(ml.read_frictionloss, leg.coulomb, rtol=1e-12, atol=0))
+    return Comparison(leg.name, tuple(joints), table, checks, agrees_d, agrees_f,
+                      ml.kinematic_error, np.asarray(tau_c, dtype=float), ml.warnings)
+
+
+def _compare_loop(leg, omegas, n, traj, ml, joints, tau_c):
+    rows = []
+    checks: dict[float, CoulombCheck] = {}
     for w in omegas:
         s = traj.sample(w, n)
         mjp, pp = compare_samples(leg, s, ml)
@@ -646,11 +725,7 @@ def compare_swing(leg: LegModel, omegas=DEFAULT_OMEGAS, n: int = 256, *, traject
                              "max_abs_diff": float(diff[i]), "scale": float(scale[i]),
                              "rel": float(rel[i])})
         checks[w] = coulomb_check(mjp, pp["coulomb"], s.qd, s.qdd, tau_c)
-    table = pd.DataFrame(rows)
-    agrees_d = bool(np.allclose(ml.read_damping, leg.viscous, rtol=1e-12, atol=0))
-    agrees_f = bool(np.allclose(ml.read_frictionloss, leg.coulomb, rtol=1e-12, atol=0))
-    return Comparison(leg.name, tuple(joints), table, checks, agrees_d, agrees_f,
-                      ml.kinematic_error, np.asarray(tau_c, dtype=float), ml.warnings)
+    return rows, checks
 
 
 def reference_urdf_path(name: str = REFERENCE_ROBOT) -> Path:

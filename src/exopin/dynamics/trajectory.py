@@ -48,6 +48,10 @@ def check_omega(omega, *, param: str = "omega") -> float:
     return w
 
 
+MAX_ANGLE = 100.0
+"""Largest |joint angle| of a recorded trajectory [rad] (about 16 turns)."""
+
+
 def check_samples(n, *, param: str = "samples") -> int:
     """Validate a sample count per period: an integer in [8, 1e6]."""
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
@@ -248,6 +252,11 @@ class SampledTrajectory:
             raise TrajectoryError(f"trajectory: needs at least {MIN_SAMPLES} samples of each joint, got shape {q.shape}")
         if not np.all(np.isfinite(q)):
             raise TrajectoryError("trajectory: angles must be finite numbers")
+        if np.max(np.abs(q)) > MAX_ANGLE:
+            raise TrajectoryError(f"trajectory: angles must be within +-{MAX_ANGLE:g} rad (a joint angle, not "
+                                  f"degrees x 1e3), got {float(np.max(np.abs(q))):.3g}")
+        if q.shape[0] > MAX_SAMPLES:
+            raise TrajectoryError(f"trajectory: at most {MAX_SAMPLES} samples per period, got {q.shape[0]}")
         if self.rule not in ("spectral", "spline", "backward"):
             raise TrajectoryError(f"rule: must be spectral, spline or backward, got {self.rule!r}")
         if not (math.isfinite(self.period) and self.period > 0):

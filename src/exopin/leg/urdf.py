@@ -194,8 +194,18 @@ def read_transmissions(root) -> dict[str, TransmissionInfo]:
             el = act.find(f"{{{EXOPIN_NS}}}reflected_inertia")
             if el is not None:
                 je = _float_attr(el, "value", f"{where} exopin:reflected_inertia")
+        for value, what in ((ratio, "mechanicalReduction"), (gear, "drake:gear_ratio"),
+                            (rotor, "drake:rotor_inertia"), (je, "exopin:reflected_inertia")):
+            if value is not None and not math.isfinite(value):
+                raise URDFError(f"{where}: {what} must be finite, got {value!r}")
         if je is None:
-            je = rotor * (gear if gear is not None else ratio) ** 2 if rotor is not None else 0.0
+            try:
+                je = rotor * (gear if gear is not None else ratio) ** 2 if rotor is not None else 0.0
+            except OverflowError:
+                je = math.inf
+            if not math.isfinite(je):
+                raise URDFError(f"{where}: reflected inertia rotor_inertia x ratio^2 overflows "
+                                f"(ratio {gear if gear is not None else ratio!r})")
         if je < 0:
             raise URDFError(f"{where}: reflected inertia must be >= 0, got {je!r}")
         out[joint] = TransmissionInfo(joint, ratio, rotor, je)
