@@ -50,3 +50,15 @@ def check_number(value, *, param: str, unit: str, low: float, high: float, low_o
     if not ok:
         raise error(f"{param}: must be {accepted}, got {value!r}")
     return x
+
+
+def check_type(value, types, *, param: str, what: str) -> object:
+    """``value`` if it is an instance of ``types``, else :class:`~exopin.exceptions.ParameterTypeError`
+    (a ``TypeError`` and a ``ValueError``) naming ``param`` and ``what`` it must be."""
+    from exopin.exceptions import ParameterTypeError
+
+    if isinstance(value, bool) and bool not in (types if isinstance(types, tuple) else (types,)):
+        raise ParameterTypeError(f"{param}: must be {what}, got {value!r}")
+    if not isinstance(value, types):
+        raise ParameterTypeError(f"{param}: must be {what}, got {type(value).__name__}")
+    return value

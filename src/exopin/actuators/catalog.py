@@ -103,6 +103,9 @@ TEXT_FIELDS = ("name", "description", "source", "placeholder")
 EQ2_COEFFICIENTS = ("c0", "c1", "b2", "b1", "b0")
 FRICTION_FIELDS = ("law", "source", "placeholder", "note", "coulomb", "viscous") + EQ2_COEFFICIENTS
 MAX_VALUE = 1e9
+KIND_MAX = {"mass": 100.0}
+"""Largest value per unit kind where :data:`MAX_VALUE` is too loose: an actuator of a leg
+weighs at most 100 kg (a heavier entry is a typo in the catalog, reported there)."""
 
 
 def builtin_path() -> Path:
@@ -156,8 +159,10 @@ def parse_quantity(value: Any, kind: str, *, where: _Where, fld: str) -> float:
 
 
 def _check_range(x: float, *, where: _Where, fld: str, kind: str, low: float = 0.0,
-                 allow_low: bool = False, high: float = MAX_VALUE) -> float:
+                 allow_low: bool = False, high: float | None = None) -> float:
     si = UNITS[kind][0]
+    if high is None:
+        high = KIND_MAX.get(kind, MAX_VALUE)
     if not ((x >= low if allow_low else x > low) and x <= high):
         op = ">=" if allow_low else ">"
         raise where.err(fld, f"must be {op} {low:g}{' ' + si if si else ''} and <= {high:g}, got {x:g}")
@@ -693,6 +698,12 @@ def load_catalog(paths: str | os.PathLike[str] | Iterable[str | os.PathLike[str]
         paths = [BUILTIN]
     elif isinstance(paths, (str, os.PathLike)):
         paths = [paths]
+    elif isinstance(paths, bytes) or not isinstance(paths, Iterable):
+        raise CatalogError(f"catalog: must be a path, 'builtin' or a list of them, got {type(paths).__name__}")
+    paths = list(paths)
+    for p in paths:
+        if not isinstance(p, (str, os.PathLike)):
+            raise CatalogError(f"catalog: each must be a path or 'builtin', got {type(p).__name__}")
     cat = Catalog()
     for p in paths:
         cat = cat.merged(read_catalog(p))

@@ -63,6 +63,10 @@ def period_metrics(tau: np.ndarray, tau_hat: np.ndarray, qd: np.ndarray, axis: i
 
 def linearised_matrices(leg: LegModel, *, armature: bool = True, q0=None) -> tuple[np.ndarray, np.ndarray]:
     """Mass matrix ``M(q0)`` (with or without Je) and stiffness ``K = dG/dq`` at ``q0`` (default hanging)."""
+    from exopin.checks import check_type
+    from exopin.leg.model import LegModel
+
+    check_type(leg, LegModel, param="leg", what="a LegModel (exopin.load_model(...))")
     model = leg.model
     data = model.createData()
     q = np.zeros(model.nq) if q0 is None else np.asarray(q0, dtype=float)

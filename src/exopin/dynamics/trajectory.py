@@ -146,7 +146,15 @@ class JointMotion:
     harmonics: tuple[tuple[float, float], ...] = ((20.0, 180.0),)
 
     def __post_init__(self) -> None:
+        from exopin.checks import is_real
+
+        if not isinstance(self.harmonics, (tuple, list)) or not all(
+                isinstance(h, (tuple, list)) and len(h) == 2 for h in self.harmonics):
+            raise TrajectoryError(f"harmonics: must be a sequence of (amplitude_deg, phase_deg) pairs, "
+                                  f"got {self.harmonics!r}")
         vals = [self.offset_deg] + [v for h in self.harmonics for v in h]
+        if not all(is_real(v) for v in vals):
+            raise TrajectoryError(f"trajectory: offsets, amplitudes and phases must be numbers [deg], got {self!r}")
         if not all(math.isfinite(float(v)) and abs(float(v)) <= 1e4 for v in vals):
             raise TrajectoryError(f"trajectory: offsets, amplitudes and phases must be finite degrees "
                                   f"within +-10000, got {self!r}")
@@ -171,6 +179,13 @@ class HarmonicTrajectory:
 
     joints: tuple[JointMotion, ...]
     label: str = "harmonic"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.joints, (tuple, list)) or not self.joints or not all(
+                isinstance(j, JointMotion) for j in self.joints):
+            raise TrajectoryError(f"joints: must be a non-empty sequence of JointMotion, got {self.joints!r}")
+        if not isinstance(self.label, str):
+            raise TrajectoryError(f"label: must be a str, got {type(self.label).__name__}")
 
     @property
     def nv(self) -> int:

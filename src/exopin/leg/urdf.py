@@ -112,6 +112,9 @@ def render_urdf(design: LegDesign, *, mujoco: bool = True) -> str:
         design: the leg design.
         mujoco: include the ``<mujoco><compiler/></mujoco>`` element.
     """
+    from exopin.checks import check_type
+
+    check_type(design, LegDesign, param="design", what="a LegDesign")
     items = tuple(sorted(xacro_args(design, mujoco=mujoco).items()))
     try:
         return _render_cached(items, str(template_path()))
@@ -121,6 +124,9 @@ def render_urdf(design: LegDesign, *, mujoco: bool = True) -> str:
 
 def write_urdf(design: LegDesign, path: str | os.PathLike[str], *, mujoco: bool = True) -> Path:
     """Render ``design`` and write it atomically to ``path``."""
+    from exopin.io import check_output_path
+
+    check_output_path(path)
     text = render_urdf(design, mujoco=mujoco)
     return atomic_write(path, text)
 

@@ -194,6 +194,11 @@ def write_variants(grid: Mapping[str, list[Any]], outdir: str | os.PathLike[str]
     """
     from exopin.limits import DEFAULT_MAX_FILES, check_count
 
+    if not isinstance(grid, Mapping):
+        raise DesignError(f"grid: must be a mapping of parameter -> list of values, got {type(grid).__name__}")
+    if not isinstance(base, LegDesign):
+        raise DesignError(f"base: must be a LegDesign, got {type(base).__name__}")
+
     count = math.prod(len(v) for v in grid.values())
     check_count(count, DEFAULT_MAX_FILES if max_files is None else max_files, what="variants: grid of files",
                 option="--max-files")

@@ -151,6 +151,13 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         from exopin.exceptions import ParameterError
 
         raise ParameterError(f"config.omegas: needs at least {MIN_OMEGAS} frequencies, got {len(cfg.omegas)}")
+    from exopin.exceptions import DesignError
+
+    try:
+        all_figures(cfg.base)
+    except DesignError as e:
+        raise DesignError(f"design: the study varies the given design and one of its cases is out of range "
+                          f"({e}); give a value nearer the standard design") from None
     folder = check_output_dir(outdir, create=False)
     if folder.exists():
         check_planned(folder, cfg, sensitivity=sensitivity, freeswing=freeswing)

@@ -186,6 +186,8 @@ class LegSwing:
 
 
 def _as_swings(swings: LegSwing | Sequence[LegSwing]) -> list[LegSwing]:
+    if not isinstance(swings, LegSwing) and (isinstance(swings, (str, bytes)) or not hasattr(swings, "__iter__")):
+        raise TrajectoryError(f"swings: expected a LegSwing or a list of them, got {type(swings).__name__}")
     out = [swings] if isinstance(swings, LegSwing) else list(swings)
     if not out:
         raise TrajectoryError("swings: need at least one design to show")
