@@ -26,9 +26,10 @@ MIB = 1 << 20
 
 DEFAULT_MAX_MEMORY = 4 * GIB
 """Largest estimated peak memory of one command (``--max-memory``)."""
-DEFAULT_MAX_WORK = 2e10
+DEFAULT_MAX_WORK = 1e10
 """Largest number of design x frequency x sample evaluations of one command (``--max-work``);
-about ten minutes of the regressor engine on one core."""
+about five to ten minutes of the regressor engine on one core (2e7 evaluations/s measured on a
+512-design map at 100,000 samples)."""
 DEFAULT_MAX_FILES = 10_000
 """Most files ``exopin variants`` writes in one run (``--max-files``)."""
 MAX_GRID_VALUES = 10_000
@@ -50,7 +51,7 @@ BYTES_PER_DESIGN_SAMPLE = 160
 BLOCK_MEMORY = 512 * MIB
 """Memory one block of designs may take (:func:`design_block`)."""
 BASIS_COST = 100
-"""Work of building the regressor basis, per sample and block, in evaluation units."""
+"""Work of building the regressor basis (once per kinematics; cached), per sample, in evaluation units."""
 
 
 @dataclass(frozen=True)
@@ -99,8 +100,7 @@ def design_block(samples: int, *, budget: int = BLOCK_MEMORY, largest: int = 409
 def estimate(designs: int, omegas: int, samples: int) -> Estimate:
     """The work and peak memory of evaluating ``designs`` x ``omegas`` at ``samples`` per period."""
     block = design_block(samples)
-    blocks = math.ceil(designs / block)
-    work = float(designs) * omegas * samples + blocks * samples * BASIS_COST
+    work = float(designs) * omegas * samples + samples * BASIS_COST
     memory = BASE_MEMORY + samples * BYTES_PER_SAMPLE + min(designs, block) * samples * BYTES_PER_DESIGN_SAMPLE
     return Estimate(work, memory)
 
@@ -121,7 +121,7 @@ def check_work(designs: int, omegas: int, samples: int, *, max_memory: float | N
                          f"of {format_bytes(mm)}; use fewer samples, or raise it with --max-memory")
     if est.work > mw:
         raise LimitError(f"{what}: {size} is {est.work:.3g} evaluations, above the limit of {mw:.3g} "
-                         "(about ten minutes); use fewer samples or frequencies, or raise it with --max-work")
+                         "(about five to ten minutes); use fewer samples or frequencies, or raise it with --max-work")
     return est
 
 

@@ -195,7 +195,50 @@ def _external_dtd(text: str) -> str:
     head, rest = text.split("\n", 1)
     return head + '\n<!DOCTYPE robot SYSTEM "http://127.0.0.1:9/robot.dtd">\n' + rest
 
+def _first(text: str, old: str, new: str) -> str:
+    assert old in text, old
+    return text.replace(old, new, 1)
+
+
+def _attr(text: str, element: str, attr: str, value: str, joint: str | None = None) -> str:
+    """``text`` with ``attr`` of the first ``<element>`` (inside joint ``joint``, if given) set to ``value``."""
+    import re
+
+    start = text.index(f'<joint name="{joint}"') if joint else 0
+    m = re.compile(rf'<{element}\b[^>]*\b{attr}="([^"]*)"').search(text, start)
+    assert m, (element, attr)
+    return text[:m.start(1)] + value + text[m.end(1):]
+
+
+def _chain(n: int) -> str:
+    """A URDF of ``n`` links in one chain of fixed joints (a parser stress, not a leg)."""
+    links = "".join(f'<link name="l{i}"/>' for i in range(n))
+    joints = "".join(f'<joint name="j{i}" type="fixed"><parent link="l{i}"/><child link="l{i + 1}"/></joint>'
+                     for i in range(n - 1))
+    return f'<?xml version="1.0"?>\n<robot name="chain">{links}{joints}</robot>\n'
+
+
+def _record_mass(text: str) -> str:
+    """The last link mass (the ankle actuator, 1.5 kg) set to 5 kg; the exopin:design record still says 1.5."""
+    i = text.rindex('<mass value="')
+    j = text.index('"', i + len('<mass value="'))
+    return text[:i] + '<mass value="5.0' + text[j:]
+
+
 URDF_CONTENT: dict[str, Callable[[], str]] = {
+    "urdf: negative mass": lambda: _attr(standard_urdf(), "mass", "value", "-1.0"),
+    "urdf: NaN mass": lambda: _attr(standard_urdf(), "mass", "value", "nan"),
+    "urdf: zero axis": lambda: _attr(standard_urdf(), "axis", "xyz", "0 0 0", joint="knee"),
+    "urdf: prismatic knee": lambda: _first(standard_urdf(), '<joint name="knee" type="revolute">',
+                                           '<joint name="knee" type="prismatic">'),
+    "urdf: continuous knee": lambda: _first(standard_urdf(), '<joint name="knee" type="revolute">',
+                                            '<joint name="knee" type="continuous">'),
+    "urdf: NaN damping": lambda: _attr(standard_urdf(), "dynamics", "damping", "nan", joint="knee"),
+    "urdf: NaN origin": lambda: _attr(standard_urdf(), "origin", "xyz", "0 0 nan", joint="knee"),
+    "urdf: reduction 1e200": lambda: _first(standard_urdf(), "<mechanicalReduction>160.0</mechanicalReduction>",
+                                            "<mechanicalReduction>1e200</mechanicalReduction>"),
+    "urdf: record disagrees": lambda: _record_mass(standard_urdf()),
+    "urdf: 5000-link chain": lambda: _chain(5000),
     "urdf: not XML": lambda: "this is not XML, it is a sentence.\n",
     "urdf: truncated": lambda: standard_urdf()[: len(standard_urdf()) // 2],
     "urdf: loop": lambda: _loop(standard_urdf()),
@@ -250,6 +293,19 @@ CASES: tuple[Case, ...] = (
     Case("urdf: external entity", "urdf", keywords=("unsafe", "entit", "external")),
     Case("urdf: external DTD", "urdf", keywords=("unsafe", "external", "dtd")),
     Case("urdf: unsafe link name", "urdf", keywords=("not allowed",)),
+    Case("number: hexadecimal", "number", "0x10"),
+    Case("number: digit separators", "number", "1_000"),
+    Case("number: InFiNiTy", "number", "InFiNiTy"),
+    Case("urdf: negative mass", "urdf", keywords=("mass",)),
+    Case("urdf: NaN mass", "urdf", keywords=("mass",)),
+    Case("urdf: zero axis", "urdf", keywords=("axis",)),
+    Case("urdf: prismatic knee", "urdf", keywords=("prismatic",)),
+    Case("urdf: continuous knee", "urdf", keywords=("continuous",)),
+    Case("urdf: NaN damping", "urdf", keywords=("dynamics",)),
+    Case("urdf: NaN origin", "urdf", keywords=("origin",)),
+    Case("urdf: reduction 1e200", "urdf", keywords=("mechanicalreduction",)),
+    Case("urdf: record disagrees", "urdf", keywords=("record",)),
+    Case("urdf: 5000-link chain", "urdf", keywords=("limit",)),
     Case("output: wrong kind", "output", keywords=("folder", "a file")),
     Case("output: unwritable", "output", keywords=("not writable",)),
     Case("output: missing folder", "output", keywords=("does not exist",)),

@@ -175,7 +175,7 @@ def test_negative_damping_refused(foreign_urdf):
 
 def test_pinocchio_refusal_is_urdf_error():
     text = _one_joint_urdf().replace('type="revolute"', 'type="warp-drive"')
-    with pytest.raises(URDFError, match="Pinocchio"):
+    with pytest.raises(URDFError, match="Pinocchio|warp-drive"):  # refused before Pinocchio parses it
         load_model(text)
 
 

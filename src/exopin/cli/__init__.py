@@ -96,6 +96,14 @@ class Common:
         g.add_argument("--inertia-scale", type=number(), help="multiply Je of hip and knee")
         g.add_argument("--no-friction", action="store_true", help="no joint friction (tau_f = 0)")
         g.add_argument("--no-inertia", action="store_true", help="no reflected inertia (Je = 0)")
+        Common.add_range_check(p)
+
+    @staticmethod
+    def add_range_check(p: argparse.ArgumentParser) -> None:
+        """``--no-range-check``: accept foreign URDF values outside the human-scale ranges."""
+        p.add_argument("--no-range-check", action="store_true",
+                       help="accept URDF masses, lengths, inertias and friction outside the human-scale "
+                            "ranges (finiteness and size limits are still checked)")
 
     @staticmethod
     def design_params(args: argparse.Namespace) -> dict:
@@ -313,6 +321,9 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as e:
         return int(e.code or 0)
     previous = _catch_sigterm()
+    from exopin.leg import ranges
+
+    ranges.CHECK_RANGES = not getattr(args, "no_range_check", False)
     try:
         return int(args._run(args) or 0)
     except ExopinError as e:
@@ -333,6 +344,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"exopin {args.command}: error: the input is nested too deeply", file=sys.stderr)
         return 1
     finally:
+        ranges.CHECK_RANGES = True
         if previous is not None:
             import signal
 

@@ -43,6 +43,7 @@ def add_parser(sub, common):
                    help="a time step above this times the median starts a new recording (1.5)")
     p.add_argument("--deadband", type=common.number("rad/s"), default=0.0,
                    help="leave out samples of a joint with |qd| below this [rad/s] (0)")
+    common.add_range_check(p)
     p.add_argument("--max-rows", type=common.number(integer=True), default=None, metavar="N",
                    help="refuse logs of more than N rows (2000000)")
     p.add_argument("--fix", type=_fix, action="append", metavar="NAME=VALUE",

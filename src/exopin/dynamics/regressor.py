@@ -52,6 +52,7 @@ BASIS_CACHE_SIZE = 64
 BASIS_CACHE_MAX_ELEMENTS = 1_000_000
 """Larger bases (samples x joints x parameters x 3) are not cached."""
 _BASIS_CACHE: OrderedDict = OrderedDict()
+_LARGE_BASIS: OrderedDict = OrderedDict()
 
 
 @dataclass(frozen=True)
@@ -209,23 +210,27 @@ class Basis:
         """
         leg = kinematic_model(design)
         n, nv = phase.q.shape
-        if n * nv * 10 * (leg.model.njoints - 1) * 3 > BASIS_CACHE_MAX_ELEMENTS:
-            return cls(leg, phase)
+        large = n * nv * 10 * (leg.model.njoints - 1) * 3 > BASIS_CACHE_MAX_ELEMENTS
+        # a large basis (many samples) has a cache of its own with one entry: a design map evaluated
+        # block by block reuses it instead of rebuilding it per block, and memory holds one only
+        cache, size = (_LARGE_BASIS, 1) if large else (_BASIS_CACHE, BASIS_CACHE_SIZE)
         key = (kinematics_key(design), phase.q.shape, hash(phase.q.tobytes()), hash(phase.s1.tobytes()),
                hash(phase.s2.tobytes()))
-        hit = _BASIS_CACHE.get(key)
+        hit = cache.get(key)
         if hit is not None and all(np.array_equal(a, b) for a, b in zip(hit[0], (phase.q, phase.s1, phase.s2))):
-            _BASIS_CACHE.move_to_end(key)
+            cache.move_to_end(key)
             basis = cls.__new__(cls)
             basis.leg, basis.phase = leg, phase
             basis.ym, basis.yc, basis.yg = hit[1]
             return basis
+        if large:
+            cache.clear()  # free the previous large basis before building the next
         basis = cls(leg, phase)
         for a in (basis.ym, basis.yc, basis.yg):
             a.setflags(write=False)
-        _BASIS_CACHE[key] = ((phase.q.copy(), phase.s1.copy(), phase.s2.copy()), (basis.ym, basis.yc, basis.yg))
-        while len(_BASIS_CACHE) > BASIS_CACHE_SIZE:
-            _BASIS_CACHE.popitem(last=False)
+        cache[key] = ((phase.q.copy(), phase.s1.copy(), phase.s2.copy()), (basis.ym, basis.yc, basis.yg))
+        while len(cache) > size:
+            cache.popitem(last=False)
         return basis
 
     def parts(self, params: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -72,7 +72,17 @@ def check_number(value: Any, *, param: str, unit: str, low: float = 0.0, high: f
     accepted = f"a finite number in {lo_bracket}{low:g}, {high:g}] {unit}".rstrip()
     from exopin.checks import is_real
 
-    if not is_real(value):
+    if isinstance(value, str):  # a decimal text goes through the one quantity parser ("1_0" is refused)
+        from exopin.units import QuantityError, split_quantity
+
+        try:
+            parsed, unit = split_quantity(value)
+        except QuantityError as e:
+            raise DesignError(f"{param}: {e}") from None
+        if unit:
+            raise DesignError(f"{param}: must be {accepted} (a plain number, SI units), got {value!r}")
+        value = parsed
+    elif not is_real(value):
         from exopin.exceptions import DesignTypeError
 
         raise DesignTypeError(f"{param}: must be {accepted}, got {value!r}")

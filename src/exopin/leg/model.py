@@ -208,7 +208,7 @@ def _build_quietly(text: str) -> pin.Model:
 
 
 def load_model(source: str | os.PathLike[str] | LegDesign, *, name: str | None = None,
-               check_ranges: bool = True) -> LegModel:
+               check_ranges: bool | None = None) -> LegModel:
     """Build a :class:`LegModel` from a URDF path, URDF text or a design.
 
     The XML is parsed safely first (no entities, no external references) and
@@ -240,6 +240,8 @@ def load_model(source: str | os.PathLike[str] | LegDesign, *, name: str | None =
     if root.tag == "robot":
         ranges.check_size(root)
     check_structure(root)
+    if check_ranges is None:
+        check_ranges = ranges.CHECK_RANGES
     if not own:
         ranges.check_values(root, check_ranges=check_ranges)
     model = _build_quietly(text)

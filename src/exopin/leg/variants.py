@@ -112,7 +112,7 @@ def parse_grid(spec: Mapping[str, Any]) -> dict[str, list[Any]]:
             if isinstance(num, float) and num.is_integer():
                 num = int(num)
             if isinstance(num, bool) or not isinstance(num, int):
-                raise DesignError(f"{key}: num must be an integer in [1, {MAX_GRID_VALUES}], got {num!r}")
+                raise DesignError(f"{key}: a range needs num, an integer in [1, {MAX_GRID_VALUES}], got {num!r}")
             try:
                 a, b = float(raw["start"]), float(raw["stop"])
             except (KeyError, TypeError, ValueError):
