@@ -50,6 +50,8 @@ BYTES_PER_SAMPLE = 2_000
 BYTES_PER_DESIGN_SAMPLE = 160
 BLOCK_MEMORY = 512 * MIB
 """Memory one block of designs may take (:func:`design_block`)."""
+DESIGN_COST = 20_000
+"""Work of building and checking one design (about 1 ms), in evaluation units."""
 BASIS_COST = 100
 """Work of building the regressor basis (once per kinematics; cached), per sample, in evaluation units."""
 
@@ -100,7 +102,7 @@ def design_block(samples: int, *, budget: int = BLOCK_MEMORY, largest: int = 409
 def estimate(designs: int, omegas: int, samples: int) -> Estimate:
     """The work and peak memory of evaluating ``designs`` x ``omegas`` at ``samples`` per period."""
     block = design_block(samples)
-    work = float(designs) * omegas * samples + samples * BASIS_COST
+    work = float(designs) * (omegas * samples + DESIGN_COST) + samples * BASIS_COST
     memory = BASE_MEMORY + samples * BYTES_PER_SAMPLE + min(designs, block) * samples * BYTES_PER_DESIGN_SAMPLE
     return Estimate(work, memory)
 

@@ -20,8 +20,8 @@ class QuantityError(ParameterError):
 
 
 _NUMBER = re.compile(r"^([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)$")
-_NONFINITE = re.compile(r"^[-+]?(?:nan|inf|infinity)$", re.IGNORECASE)
-_BASED = re.compile(r"^[-+]?0[xXoObB][0-9A-Fa-f_]*$")
+_NONFINITE = re.compile(r"^[-+]?(?:nan|inf(?:inity)?)(?![A-Za-z])", re.IGNORECASE)
+_BASED = re.compile(r"^[-+]?0[xXoObB][0-9A-Fa-f_]+")
 _SEPARATED = re.compile(r"^[-+]?\d[\d_]*_[\d_]*(?:\.[\d_]*)?(?:[eE][-+]?[\d_]+)?")
 
 

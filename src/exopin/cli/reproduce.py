@@ -49,7 +49,18 @@ def run(args) -> int:
     grid = omega_grid(0.1, 10.0, args.n_omega)
     check_work(STUDY_DESIGNS + (SENSITIVITY_DESIGNS if not args.no_sensitivity else 0), len(grid), samples,
                max_memory=args.max_memory, max_work=args.max_work, what="study size")
-    cfg = StudyConfig(base=Common.design_from_args(args), trajectory=Common.trajectory_from_args(args),
+    from exopin.exceptions import DesignError
+    from exopin.paper.figures import all_figures
+
+    base = Common.design_from_args(args)
+    try:
+        all_figures(base)
+    except DesignError as e:
+        given = ", ".join(f"--{k.replace('_', '-')} {v:g}" if not isinstance(v, bool) else f"--no-{k}"
+                          for k, v in Common.design_params(args).items())
+        raise DesignError(f"{given or 'design'}: the study varies this design and one of its cases is out of "
+                          f"range ({e}); give a value nearer the standard design") from None
+    cfg = StudyConfig(base=base, trajectory=Common.trajectory_from_args(args),
                       samples=check_samples(args.samples), omegas=omega_grid(0.1, 10.0, args.n_omega),
                       derivative=args.derivative, torque_metric=f"torque_{args.torque_stat}",
                       power_metric=f"power_{args.power_stat}", engine=args.engine)

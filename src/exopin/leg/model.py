@@ -201,7 +201,8 @@ def _build_quietly(text: str) -> pin.Model:
         said = [ln.strip() for ln in cap.read(4096).decode("utf-8", "replace").splitlines() if ln.strip()]
     if failure is not None:
         msg = str(failure).strip().splitlines()[0] if str(failure).strip() else type(failure).__name__
-        raise URDFError(f"URDF: Pinocchio cannot build a model: {msg}")
+        why = f" (the URDF parser reports: {said[0][:200]})" if said else ""
+        raise URDFError(f"URDF: Pinocchio cannot build a model: {msg}{why}")
     if said:
         raise URDFError(f"URDF: the URDF parser reports: {said[0][:200]}")
     return model
