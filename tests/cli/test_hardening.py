@@ -109,8 +109,8 @@ def test_identify_table_over_its_log_is_refused(cwd, capsys):
 
 @pytest.mark.parametrize("argv", [
     ["map", "--x", "ratio=50,80", "--y", "mass_scale=1,2", "--n-omega", "3", "-q", "-o", "m.png"],
-    ["map", "--x", "ratio=50,80", "--y", "mass_scale=1,2", "--n-omega", "3", "-q", "-o", "m.csv",
-     "--plot", "m_optimum.csv"],
+    ["map", "--x", "ratio=50,80", "--y", "mass_scale=1,2", "--n-omega", "3", "-q", "-o", "m.svg",
+     "--plot", "m.svg"],
     ["freeswing", "--duration", "0.5", "-o", "fs.png"],
     ["freeswing", "--duration", "0.5", "-o", "fs.csv", "--map", "fs.png"],
     ["freeswing", "--duration", "0.5", "-o", "fs.csv", "--html", "fs.csv"],
