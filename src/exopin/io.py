@@ -284,7 +284,7 @@ def table_bytes(df: pd.DataFrame, fmt: str = "csv", *, allow_nan: bool = False) 
     check_finite_table(df, allow_nan=allow_nan)
     if fmt == "parquet":
         try:
-            import pyarrow  # noqa: F401
+            import pyarrow  # noqa: F401 - only whether it is installed
         except ImportError:
             raise OutputError("output: Parquet needs pyarrow (pip install 'exopin[parquet]')") from None
     if fmt == "csv":

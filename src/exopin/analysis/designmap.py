@@ -373,8 +373,6 @@ def plot_design_map(df: pd.DataFrame, path, *, omegas=None, x: str | None = None
     """
     from pathlib import Path
 
-    import matplotlib.pyplot as plt
-
     from exopin.io import atomic_write, check_output_path
 
     p = check_output_path(path, param="plot")

@@ -39,6 +39,11 @@ GRAVITY = 9.81
 
 MAX_MASS = 1000.0
 MAX_LENGTH = 10.0
+MIN_MASS = 1e-3
+"""Lightest actuator mass [kg]: below a gram the ideal torque vanishes and eq. 18's ratio is
+rounding noise (a thigh of 1e-300 m gave 6000 dB)."""
+MIN_LENGTH = 1e-2
+"""Shortest segment [m] of a human-scale leg model."""
 MAX_RATIO = 10000.0
 MAX_INERTIA = 1000.0
 NAME_PATTERN = re.compile(r"^[A-Za-z][A-Za-z0-9_.-]{0,63}$")
@@ -124,7 +129,8 @@ class Actuator:
         check_name(self.name, param="actuator name")
         p = self.name
         set_ = object.__setattr__
-        set_(self, "mass", check_number(self.mass, param=f"{p}_mass", unit="kg", high=MAX_MASS))
+        set_(self, "mass", check_number(self.mass, param=f"{p}_mass", unit="kg", low=MIN_MASS,
+                                           high=MAX_MASS, allow_zero=True))
         ratio = check_number(self.ratio, param=f"{p}_ratio", unit="", high=MAX_RATIO)
         set_(self, "ratio", self.law.check_ratio(ratio, param=f"{p}_ratio"))
         for attr in ("j_motor", "j_hd", "j_flange"):
@@ -193,8 +199,10 @@ class LegDesign:
     def __post_init__(self) -> None:
         check_name(self.name)
         set_ = object.__setattr__
-        set_(self, "thigh", check_number(self.thigh, param="thigh", unit="m", high=MAX_LENGTH))
-        set_(self, "shank", check_number(self.shank, param="shank", unit="m", high=MAX_LENGTH))
+        set_(self, "thigh", check_number(self.thigh, param="thigh", unit="m", low=MIN_LENGTH,
+                                             high=MAX_LENGTH, allow_zero=True))
+        set_(self, "shank", check_number(self.shank, param="shank", unit="m", low=MIN_LENGTH,
+                                             high=MAX_LENGTH, allow_zero=True))
         set_(self, "gravity", check_number(self.gravity, param="gravity", unit="m/s^2",
                                            high=1000.0, allow_zero=True))
         for role in ("hip", "knee", "ankle"):
