@@ -19,6 +19,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow
+
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 pytest.importorskip("ipykernel")
@@ -42,6 +44,7 @@ ALLOWED = {
         "exopin.leg.model": {"load_model"},
         "exopin.analysis.sweep": {"sweep", "frequency_markers"},
         "exopin.analysis.metrics": {"natural_frequencies"},
+        "exopin.explorer": {"explore"},
     },
 }
 

@@ -20,10 +20,11 @@ from tqdm.auto import tqdm
 from exopin.leg.design import LegDesign
 from exopin.dynamics.inverse import inverse_dynamics
 from exopin.dynamics.regressor import IDEAL_P2P, Basis, MetricCurve, Params, design_params, kinematics_key, model_params
-from exopin.exceptions import DesignError, TrajectoryError
+from exopin.exceptions import DesignError, ParameterError, TrajectoryError
 from exopin.analysis.metrics import METRICS, period_metrics, refine_minimum
-from exopin.leg.model import JOINT_ROLES, LegModel, load_model
-from exopin.dynamics.trajectory import DEFAULT_SAMPLES, PaperSwing, check_omega, check_samples
+from exopin.leg.model import JOINT_ROLES, LegModel, as_leg, load_model
+from exopin.dynamics.trajectory import (DEFAULT_SAMPLES, HarmonicTrajectory, check_omega,
+                                       check_samples, swing_for)
 
 ENGINES = ("regressor", "reference", "parallel")
 DEFAULT_OMEGA = (0.1, 10.0, 200)
@@ -45,21 +46,22 @@ def omega_grid(omega_min: float = 0.1, omega_max: float = 10.0, n: int = 200, *,
         return np.linspace(lo, hi, int(n))
     if spacing == "log":
         return np.geomspace(lo, hi, int(n))
-    raise TrajectoryError(f"spacing: must be linear or log, got {spacing!r}")
+    raise ParameterError(f"spacing: must be linear or log, got {spacing!r}")
 
 
 def _check_engine(engine: str) -> str:
     if engine not in ENGINES:
-        raise TrajectoryError(f"engine: must be one of {', '.join(ENGINES)}, got {engine!r}")
+        raise ParameterError(f"engine: must be one of {', '.join(ENGINES)}, got {engine!r}")
     return engine
 
 
 def name_items(items: Item | Iterable[Item] | Mapping[str, Item]) -> list[tuple[str, Item]]:
     """Pair each input with a unique name (mapping keys, design names or URDF stems)."""
     from exopin.exceptions import ParameterError
+    from exopin.leg.exo import ExoDesign
     from exopin.leg.model import URDF_NAME
 
-    item_types = (LegDesign, LegModel, str, os.PathLike)
+    item_types = (LegDesign, ExoDesign, LegModel, str, os.PathLike)
     if isinstance(items, Mapping):
         pairs = []
         for k, v in items.items():
@@ -75,13 +77,13 @@ def name_items(items: Item | Iterable[Item] | Mapping[str, Item]) -> list[tuple[
                                  f"them, got {type(items).__name__}")
         pairs = []
         for it in items:
-            if isinstance(it, LegDesign):
+            if isinstance(it, (LegDesign, ExoDesign)):
                 pairs.append((it.name, it))
             elif isinstance(it, LegModel):
                 pairs.append((it.name, it))
             else:
                 if not isinstance(it, (str, os.PathLike)):
-                    raise ParameterError(f"items: each must be a LegDesign, LegModel or URDF path, "
+                    raise ParameterError(f"items: each must be a LegDesign, ExoDesign, LegModel or URDF path, "
                                          f"got {type(it).__name__}")
                 stem = os.path.basename(str(it))
                 for suf in (".urdf", ".xml", ".xacro"):
@@ -99,8 +101,11 @@ def name_items(items: Item | Iterable[Item] | Mapping[str, Item]) -> list[tuple[
 
 
 def joint_labels(nv: int, names: tuple[str, ...] = ()) -> tuple[str, ...]:
-    """Row labels of the joints: hip, knee for two-joint legs."""
-    return JOINT_ROLES if nv == 2 else tuple(names)
+    """Row labels of the joints: the model's own joint names (hip, knee[, ankle] for exopin's legs);
+    hip, knee for a two-joint leg whose names are not known."""
+    if names and len(names) == nv:
+        return tuple(names)
+    return JOINT_ROLES if nv == 2 else tuple(f"joint{i + 1}" for i in range(nv))
 
 
 @dataclass(frozen=True)
@@ -174,28 +179,37 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
         if raw.ndim != 1 or raw.size == 0:
             raise TrajectoryError("omegas: give at least one frequency (a 1-D list of numbers [rad/s])")
         w = np.asarray([check_omega(x) for x in raw], dtype=float)
-    traj = PaperSwing() if trajectory is None else trajectory
-    if not hasattr(traj, "phase_samples"):
+    if trajectory is not None and not hasattr(trajectory, "phase_samples"):
         from exopin.exceptions import ParameterError
 
-        raise ParameterError(f"trajectory: must be a trajectory (e.g. PaperSwing()), got {type(traj).__name__}")
+        raise ParameterError(f"trajectory: must be a trajectory (e.g. PaperSwing()), "
+                             f"got {type(trajectory).__name__}")
     n = check_samples(samples)
     pairs = name_items(items)
     if not pairs:
         raise DesignError("design: give at least one design or URDF")
     check_work(len(pairs), len(w), n, max_memory=max_memory, max_work=max_work)
-    phase = traj.phase_samples(n, derivative)
-    nv = phase.q.shape[1]
-    out = {m: np.empty((len(pairs), len(w), nv)) for m in METRICS}
     disable = (not progress) if progress is not None else None
 
-    # resolve URDF paths to models once; designs stay designs (grouped by kinematics)
+    # resolve URDF paths (and human + exoskeleton designs) to models once; the paper's designs stay
+    # designs (grouped by kinematics)
+    from exopin.leg.exo import ExoDesign
+
     resolved: list[tuple[str, LegDesign | LegModel]] = []
     for name, it in pairs:
+        if isinstance(it, ExoDesign) and it.is_paper:
+            it = it.leg
         if isinstance(it, (LegDesign, LegModel)):
             resolved.append((name, it))
         else:
-            resolved.append((name, load_model(it)))
+            resolved.append((name, as_leg(it)))
+    first_names = next((it.joint_names for _, it in resolved if isinstance(it, LegModel)), ("hip", "knee"))
+    traj = swing_for(first_names) if trajectory is None else trajectory
+    if trajectory is not None and isinstance(traj, HarmonicTrajectory) and traj.nv != len(first_names):
+        traj = swing_for(first_names, traj)
+    phase = traj.phase_samples(n, derivative)
+    nv = phase.q.shape[1]
+    out = {m: np.empty((len(pairs), len(w), nv)) for m in METRICS}
     joint_names: tuple[str, ...] = ()
     for _, it in resolved:
         leg_nv = it.nv if isinstance(it, LegModel) else 2
@@ -204,6 +218,9 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
         if isinstance(it, LegModel):
             if nv == 2:
                 it.require_leg()
+            if joint_names and it.joint_names != joint_names and it.exo is not None:
+                raise TrajectoryError(f"design: {it.name} has joints {', '.join(it.joint_names)}, the others "
+                                      f"{', '.join(joint_names)}; sweep legs with the same joints together")
             joint_names = joint_names or it.joint_names
 
     def store(idx: list[int], metrics: dict[str, np.ndarray]) -> None:
@@ -213,7 +230,7 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
     if engine == "reference":
         bar = tqdm(total=len(resolved) * len(w), desc="sweep (reference)", unit="case", disable=disable)
         for i, (_, it) in enumerate(resolved):
-            leg = it if isinstance(it, LegModel) else load_model(it)
+            leg = as_leg(it)
             for j, wj in enumerate(w):
                 tr = inverse_dynamics(leg, phase.at(wj))
                 met = period_metrics(tr.total, tr.ideal, tr.samples.qd)
@@ -222,7 +239,7 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
                 bar.update(1)
         bar.close()
     elif engine == "parallel":  # rneaInParallel, one ModelPool per design (exopin.dynamics.parallel)
-        from exopin.dynamics.regressor import kinematic_model
+        from exopin.dynamics import kinematic_model
         from exopin.dynamics.parallel import evaluate_models
 
         bar = tqdm(total=len(resolved), desc="sweep (parallel)", unit="design", disable=disable)
@@ -256,10 +273,13 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
 
 def ideal_of(item: LegDesign | LegModel | str | os.PathLike) -> LegDesign | LegModel:
     """The ideal pendulum (Je = 0, no friction) of a design, model or URDF path."""
+    from exopin.leg.exo import ExoDesign
+
+    if isinstance(item, ExoDesign):
+        item = item.leg if item.is_paper else load_model(item)
     if isinstance(item, LegDesign):
         return item.ideal()
-    leg = item if isinstance(item, LegModel) else load_model(item)
-    return leg.ideal()
+    return as_leg(item).ideal()
 
 
 def reference_p2p(reference, omegas, *, phase_trajectory=None, samples: int = DEFAULT_SAMPLES,
@@ -287,7 +307,12 @@ def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db
     A minimum on the grid's edge is returned as that edge (no interior minimum).
     ``db_reference`` is the ideal pendulum eq. 18 divides by (see :func:`evaluate`).
     """
-    traj = PaperSwing() if trajectory is None else trajectory
+    from exopin.leg.exo import ExoDesign
+
+    if isinstance(item, ExoDesign):
+        item = item.leg if item.is_paper else load_model(item)
+    names = item.joint_names if isinstance(item, LegModel) else ("hip", "knee")
+    traj = swing_for(names, trajectory)
     g = omega_grid(0.1, 10.0, 400, spacing="log") if grid is None else np.asarray(grid, float)
     phase = traj.phase_samples(check_samples(samples), derivative)
     if isinstance(item, LegDesign):

@@ -52,7 +52,7 @@ def run(args) -> int:
     from exopin.exceptions import DesignError
     from exopin.paper.figures import all_figures
 
-    base = Common.design_from_args(args)
+    base = Common.paper_design_from_args(args, "reproduce")
     try:
         all_figures(base)
     except DesignError as e:

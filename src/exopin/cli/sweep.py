@@ -39,7 +39,7 @@ def run(args) -> int:
     check_work(max(1, len(args.urdfs)), len(grid), check_samples(args.samples), max_memory=args.max_memory,
                max_work=args.max_work)
     if args.urdfs:
-        if Common.design_params(args):
+        if Common.has_design_options(args):
             raise DesignError("design options: give either URDF files or design options, not both")
         items = list(args.urdfs)
     else:

@@ -24,7 +24,7 @@ def run(args) -> int:
 
     plan_outputs({"output": args.output}, inputs={"URDF": args.urdf, "trajectory": args.trajectory})
     leg = Common.leg_from_args(args)
-    samples = Common.samples_from_args(args)
+    samples = Common.samples_from_args(args, leg)
     if samples.q.shape[1] == 2:
         leg.require_leg()
     df = swing_frame(leg, samples, parts=args.parts)

@@ -206,6 +206,17 @@ class HarmonicTrajectory:
             s1, s2 = backward_phase_derivatives(q)
         return PhaseSamples(phi, q, s1, s2)
 
+    def at_times(self, omega: float, t) -> Samples:
+        r"""Joint states at times ``t`` [s] at frequency ``omega``: :math:`q(\omega t)`,
+        :math:`\dot q = \omega\,q'(\omega t)`, :math:`\ddot q = \omega^2 q''(\omega t)` (analytic)."""
+        t = np.asarray(t, dtype=float)
+        phi = omega * t
+        cols = [jm.evaluate(phi) for jm in self.joints]
+        q = np.stack([c[0] for c in cols], axis=1)
+        qd = omega * np.stack([c[1] for c in cols], axis=1)
+        qdd = omega * omega * np.stack([c[2] for c in cols], axis=1)
+        return Samples(float(omega), t, q, qd, qdd)
+
     def sample(self, omega: float, n: int = DEFAULT_SAMPLES, derivative: str = "analytic") -> Samples:
         """Joint states over one period at frequency ``omega`` [rad/s]."""
         return self.phase_samples(n, derivative).at(omega)
@@ -216,6 +227,10 @@ def PaperSwing(hip_amplitude_deg: float = 20.0, hip_phase_deg: float = 180.0,
                knee_offset_deg: float | None = None, knee_phase_deg: float | None = None,
                hip_offset_deg: float = 0.0) -> HarmonicTrajectory:
     r"""The paper's swing (docs/conventions.md), every number a parameter.
+
+    A factory, not a class: it returns a :class:`HarmonicTrajectory` (there is no
+    ``PaperSwing`` type to test with ``isinstance``). Its capitalised name is the one
+    users already call, ``PaperSwing()`` reading as "the paper's swing", so it is kept.
 
     Hip: :math:`\theta_1 = c_1 + A_1 \sin(\omega t + \phi_1)`, default
     :math:`20^\circ\sin(\omega t + 180^\circ)`.
@@ -372,3 +387,37 @@ class SampledTrajectory:
         if np.isnan(q).any():
             raise TrajectoryError(f"trajectory: {p!r} has missing angles")
         return cls.from_arrays(t, q, rule=rule, label=os.path.basename(p))
+
+
+LEG_JOINTS = ("hip", "knee", "ankle")
+"""The joints of exopin's legs, in velocity order."""
+
+
+def ankle_motion(amplitude_deg: float = 0.0, phase_deg: float = 0.0, offset_deg: float = 0.0) -> JointMotion:
+    r"""An ankle motion :math:`\theta_3 = c + A \sin(\omega t + \phi)` [deg]; the default holds the ankle at 0 deg."""
+    harmonics = ((amplitude_deg, phase_deg),) if amplitude_deg != 0.0 else ()
+    return JointMotion(offset_deg, harmonics)
+
+
+def swing_for(joint_names, trajectory: HarmonicTrajectory | None = None,
+              ankle: JointMotion | None = None) -> HarmonicTrajectory:
+    """A two-joint swing (hip, knee; default the paper's) fitted to a leg's joints.
+
+    For an exopin leg (joints among hip, knee, ankle) each joint takes its own motion:
+    hip and knee from ``trajectory``, the ankle from ``ankle`` (default: held at 0 deg,
+    the paper's swing with the ankle still). Any other leg with as many joints as the
+    trajectory is driven joint by joint in order.
+
+    Raises:
+        TrajectoryError: if the joints cannot be matched.
+    """
+    traj = PaperSwing() if trajectory is None else trajectory
+    names = tuple(joint_names)
+    if traj.nv == len(names) and (ankle is None or "ankle" not in names):
+        return traj
+    if traj.nv != 2 or not names or not set(names) <= set(LEG_JOINTS):
+        raise TrajectoryError(f"trajectory: drives {traj.nv} joints but the leg has {len(names)} "
+                              f"({', '.join(names) or 'none'})")
+    motion = {"hip": traj.joints[0], "knee": traj.joints[1], "ankle": ankle if ankle is not None else ankle_motion()}
+    label = traj.label if "ankle" not in names else f"{traj.label}, ankle {'at 0 deg' if ankle is None else 'moving'}"
+    return HarmonicTrajectory(tuple(motion[n] for n in names), label=label)
