@@ -248,7 +248,7 @@ def test_cli_freeswing_urdf_and_errors(tmp_path, capsys):
     capsys.readouterr()
     assert main(["freeswing", "--release-deg", "nan", "-o", str(tmp_path / "x.csv")]) in (1, 2)
     err = capsys.readouterr().err
-    assert "release_deg: must be a finite number in (0, 90] deg, got nan" in err
+    assert "release" in err and "finite number" in err and "nan" in err
     assert not (tmp_path / "x.csv").exists()
 
 

@@ -86,9 +86,9 @@ def _manifest(folder: Path) -> dict:
         data = json.loads((folder / MANIFEST).read_text())
     except (OSError, ValueError):
         return {}
-    if not isinstance(data, dict) or not isinstance(data.get("files", {}), dict):
+    if not isinstance(data, dict):
         return {}
-    return data
+    return {k: v for k, v in data.items() if isinstance(v, dict)}  # an older manifest (bare digests) is redone
 
 
 def planned_files(folder: Path, cfg: StudyConfig, *, sensitivity: bool = True,
@@ -120,9 +120,13 @@ def check_planned(folder: Path, cfg: StudyConfig, *, sensitivity: bool = True, f
         check_output_path(path, param="outdir")
 
 
-def _verified(manifest: dict, key: str, path: Path) -> bool:
-    """True if the manifest records ``path`` with its current size and hash (a truncated file is redone)."""
-    return verify_digest(path, manifest.get("files", {}).get(key))
+def _verified(entry: object, digest: str, *paths: Path) -> bool:
+    """True if a figure's manifest entry is for ``digest`` and records each of ``paths`` with its current
+    size and hash (a missing, truncated or changed figure is redrawn)."""
+    if not isinstance(entry, dict) or entry.get("data") != digest:
+        return False
+    files = entry.get("files", {})
+    return isinstance(files, dict) and all(verify_digest(p, files.get(p.name)) for p in paths)
 
 
 def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER, config: StudyConfig | None = None,
@@ -164,7 +168,6 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
     folder = check_output_dir(outdir)
     remove_stale_temps(folder)
     manifest = _manifest(folder)
-    manifest.setdefault("files", {})
     paths: dict[str, Path] = {}
     disable = (not progress) if progress is not None else None
     specs = all_figures(cfg.base)
@@ -179,17 +182,17 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         plotted = f"{cfg.torque_metric}|{cfg.power_metric}|{markers.tolist()!r}".encode()
         digest = hashlib.sha256(csv + b"\0" + plotted).hexdigest()
         csv_path, png_path, svg_path = (folder / f"{spec.key}.{x}" for x in ("csv", "png", "svg"))
-        done = (manifest.get(spec.key) == digest and _verified(manifest, png_path.name, png_path)
-                and _verified(manifest, svg_path.name, svg_path))
-        if not done:
+        entry = manifest.get(spec.key)
+        if not _verified(entry, digest, png_path, svg_path):
             fig = draw(data, cfg)
+            entry = {"data": digest, "files": {}}
             for path, fmt in ((png_path, "png"), (svg_path, "svg")):
                 raw = figure_bytes(fig, fmt)
                 atomic_write(path, raw)
-                manifest["files"][path.name] = {"size": len(raw), "sha256": hashlib.sha256(raw).hexdigest()}
+                entry["files"][path.name] = {"size": len(raw), "sha256": hashlib.sha256(raw).hexdigest()}
             plt.close(fig)
         _write_if_changed(csv_path, csv)
-        manifest[spec.key] = digest
+        manifest[spec.key] = entry
         atomic_write(folder / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
         paths.update({f"{spec.key}.csv": csv_path, f"{spec.key}.png": png_path, f"{spec.key}.svg": svg_path})
         bar.update(1)
