@@ -198,8 +198,8 @@ def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metr
     n = check_samples(samples)
     check_work(nx * ny, W, n, max_memory=max_memory, max_work=max_work, what="map size")
     block_size = min(DESIGN_BLOCK, design_block(n))
-    kw = dict(max_memory=max_memory, max_work=max_work,trajectory=trajectory, samples=samples, derivative=derivative, engine=engine,
-              progress=progress)
+    kw = dict(max_memory=max_memory, max_work=max_work, trajectory=trajectory, samples=samples,
+              derivative=derivative, engine=engine, progress=progress)
     if db_reference is not None:
         kw["db_reference"] = db_reference
     values = None
