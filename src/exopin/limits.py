@@ -99,22 +99,23 @@ def design_block(samples: int, *, budget: int = BLOCK_MEMORY, largest: int = 409
     return max(1, min(largest, budget // max(1, samples * BYTES_PER_DESIGN_SAMPLE)))
 
 
-def estimate(designs: int, omegas: int, samples: int) -> Estimate:
-    """The work and peak memory of evaluating ``designs`` x ``omegas`` at ``samples`` per period."""
-    block = design_block(samples)
+def estimate(designs: int, omegas: int, samples: int, *, blocked: bool = True) -> Estimate:
+    """The work and peak memory of evaluating ``designs`` x ``omegas`` at ``samples`` per period
+    (``blocked``: designs evaluated in blocks of :func:`design_block`, else all at once)."""
+    block = design_block(samples) if blocked else max(1, designs)
     work = float(designs) * (omegas * samples + DESIGN_COST) + samples * BASIS_COST
     memory = BASE_MEMORY + samples * BYTES_PER_SAMPLE + min(designs, block) * samples * BYTES_PER_DESIGN_SAMPLE
     return Estimate(work, memory)
 
 
 def check_work(designs: int, omegas: int, samples: int, *, max_memory: float | None = None,
-               max_work: float | None = None, what: str = "work") -> Estimate:
+               max_work: float | None = None, what: str = "work", blocked: bool = True) -> Estimate:
     """Refuse, before any work, a computation beyond ``max_work`` evaluations or ``max_memory`` bytes.
 
     Raises:
         LimitError: giving the estimate and the option that raises the limit.
     """
-    est = estimate(designs, omegas, samples)
+    est = estimate(designs, omegas, samples, blocked=blocked)
     mm = DEFAULT_MAX_MEMORY if max_memory is None else max_memory
     mw = DEFAULT_MAX_WORK if max_work is None else max_work
     size = f"{designs} designs x {omegas} frequencies x {samples} samples"

@@ -188,7 +188,7 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
     pairs = name_items(items)
     if not pairs:
         raise DesignError("design: give at least one design or URDF")
-    check_work(len(pairs), len(w), n, max_memory=max_memory, max_work=max_work)
+    check_work(len(pairs), len(w), n, max_memory=max_memory, max_work=max_work, blocked=False)
     disable = (not progress) if progress is not None else None
 
     # resolve URDF paths (and human + exoskeleton designs) to models once; the paper's designs stay

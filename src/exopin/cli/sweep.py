@@ -37,7 +37,7 @@ def run(args) -> int:
 
     grid = omega_grid(args.omega_min, args.omega_max, args.n_omega, spacing=args.spacing)
     check_work(max(1, len(args.urdfs)), len(grid), check_samples(args.samples), max_memory=args.max_memory,
-               max_work=args.max_work)
+               max_work=args.max_work, blocked=False)
     if args.urdfs:
         if Common.has_design_options(args):
             raise DesignError("design options: give either URDF files or design options, not both")
