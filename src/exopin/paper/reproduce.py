@@ -16,7 +16,6 @@ import os
 from dataclasses import replace
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import pandas as pd
 from tqdm.auto import tqdm
 
@@ -190,7 +189,6 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
                 raw = figure_bytes(fig, fmt)
                 atomic_write(path, raw)
                 entry["files"][path.name] = {"size": len(raw), "sha256": hashlib.sha256(raw).hexdigest()}
-            plt.close(fig)
         _write_if_changed(csv_path, csv)
         manifest[spec.key] = entry
         atomic_write(folder / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
@@ -224,7 +222,6 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
 
         section = freeswing_report_section(base=cfg.base, transparency=False)
         _write_if_changed(folder / "freeswing.png", figure_bytes(section.figure, "png"))
-        plt.close(section.figure)
         for name, df in section.tables.items():
             _write_if_changed(folder / f"freeswing_{name}.csv", table_bytes(df, allow_nan=True))
         blocks += [rp.Block("markdown", section.markdown),
