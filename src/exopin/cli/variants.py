@@ -45,6 +45,8 @@ def add_parser(sub, common):
     p.add_argument("-o", "--output", required=True, help="folder to write the URDFs and index.csv into")
     p.add_argument("--force", action="store_true",
                    help="replace the variants an earlier run left in the folder (default: refuse)")
+    p.add_argument("--max-files", type=number(integer=True), default=None, metavar="N",
+                   help="refuse grids of more than N files (10000)")
     common.add_quiet(p)
     return p
 
@@ -53,6 +55,9 @@ def run(args) -> int:
     from exopin.exceptions import DesignError
     from exopin.leg.variants import parse_grid, read_grid_toml, write_variants
 
+    from exopin.io import plan_outputs
+
+    plan_outputs({}, inputs={"grid": args.grid}, folders={"output": args.output})
     spec = {k: getattr(args, k) for k in GRID_OPTIONS if getattr(args, k) is not None}
     grid = read_grid_toml(args.grid) if args.grid else {}
     grid.update(parse_grid(spec))
@@ -62,6 +67,7 @@ def run(args) -> int:
         grid["inertia"] = [False]
     if not grid:
         raise DesignError("grid: give at least one parameter list (e.g. --ratio 30,50,80) or --grid FILE")
-    index = write_variants(grid, args.output, force=args.force, progress=False if args.quiet else None)
+    index = write_variants(grid, args.output, force=args.force, progress=False if args.quiet else None,
+                           max_files=args.max_files)
     print(f"wrote {len(index)} URDFs and index.csv to {args.output}")
     return 0

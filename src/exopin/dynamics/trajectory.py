@@ -48,6 +48,10 @@ def check_omega(omega, *, param: str = "omega") -> float:
     return w
 
 
+MAX_ANGLE = 100.0
+"""Largest |joint angle| of a recorded trajectory [rad] (about 16 turns)."""
+
+
 def check_samples(n, *, param: str = "samples") -> int:
     """Validate a sample count per period: an integer in [8, 1e6]."""
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
@@ -142,7 +146,15 @@ class JointMotion:
     harmonics: tuple[tuple[float, float], ...] = ((20.0, 180.0),)
 
     def __post_init__(self) -> None:
+        from exopin.checks import is_real
+
+        if not isinstance(self.harmonics, (tuple, list)) or not all(
+                isinstance(h, (tuple, list)) and len(h) == 2 for h in self.harmonics):
+            raise TrajectoryError(f"harmonics: must be a sequence of (amplitude_deg, phase_deg) pairs, "
+                                  f"got {self.harmonics!r}")
         vals = [self.offset_deg] + [v for h in self.harmonics for v in h]
+        if not all(is_real(v) for v in vals):
+            raise TrajectoryError(f"trajectory: offsets, amplitudes and phases must be numbers [deg], got {self!r}")
         if not all(math.isfinite(float(v)) and abs(float(v)) <= 1e4 for v in vals):
             raise TrajectoryError(f"trajectory: offsets, amplitudes and phases must be finite degrees "
                                   f"within +-10000, got {self!r}")
@@ -167,6 +179,13 @@ class HarmonicTrajectory:
 
     joints: tuple[JointMotion, ...]
     label: str = "harmonic"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.joints, (tuple, list)) or not self.joints or not all(
+                isinstance(j, JointMotion) for j in self.joints):
+            raise TrajectoryError(f"joints: must be a non-empty sequence of JointMotion, got {self.joints!r}")
+        if not isinstance(self.label, str):
+            raise TrajectoryError(f"label: must be a str, got {type(self.label).__name__}")
 
     @property
     def nv(self) -> int:
@@ -263,6 +282,11 @@ class SampledTrajectory:
             raise TrajectoryError(f"trajectory: needs at least {MIN_SAMPLES} samples of each joint, got shape {q.shape}")
         if not np.all(np.isfinite(q)):
             raise TrajectoryError("trajectory: angles must be finite numbers")
+        if np.max(np.abs(q)) > MAX_ANGLE:
+            raise TrajectoryError(f"trajectory: angles must be within +-{MAX_ANGLE:g} rad (a joint angle, not "
+                                  f"degrees x 1e3), got {float(np.max(np.abs(q))):.3g}")
+        if q.shape[0] > MAX_SAMPLES:
+            raise TrajectoryError(f"trajectory: at most {MAX_SAMPLES} samples per period, got {q.shape[0]}")
         if self.rule not in ("spectral", "spline", "backward"):
             raise TrajectoryError(f"rule: must be spectral, spline or backward, got {self.rule!r}")
         if not (math.isfinite(self.period) and self.period > 0):
