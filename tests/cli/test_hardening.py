@@ -107,17 +107,21 @@ def test_identify_table_over_its_log_is_refused(cwd, capsys):
     refuse(["identify", "log.csv", "-o", "id.urdf", "--table", "id.urdf"], capsys, words=("same file",))
 
 
-@pytest.mark.parametrize("argv", [
-    ["map", "--x", "ratio=50,80", "--y", "mass_scale=1,2", "--n-omega", "3", "-q", "-o", "m.png"],
-    ["map", "--x", "ratio=50,80", "--y", "mass_scale=1,2", "--n-omega", "3", "-q", "-o", "m.svg",
-     "--plot", "m.svg"],
-    ["freeswing", "--duration", "0.5", "-o", "fs.png"],
-    ["freeswing", "--duration", "0.5", "-o", "fs.csv", "--map", "fs.png"],
-    ["freeswing", "--duration", "0.5", "-o", "fs.csv", "--html", "fs.csv"],
-    ["select", "--n-omega", "3", "-q", "-o", "s.png"],
+@pytest.mark.parametrize("argv, word", [
+    # a table named like a figure (or the reverse) is refused by its extension, before any work
+    (["map", "--x", "ratio=50,80", "--y", "mass_scale=1,2", "--n-omega", "3", "-q", "-o", "m.png"], "extension"),
+    (["map", "--x", "ratio=50,80", "--y", "mass_scale=1,2", "--n-omega", "3", "-q", "-o", "m.svg",
+      "--plot", "m.svg"], "extension"),
+    (["freeswing", "--duration", "0.5", "-o", "fs.png"], "extension"),
+    (["freeswing", "--duration", "0.5", "-o", "fs.csv", "--html", "fs.csv"], "extension"),
+    (["select", "--n-omega", "3", "-q", "-o", "s.png"], "extension"),
+    # names every format accepts: the collision itself is refused
+    (["freeswing", "--duration", "0.5", "-o", "fs.csv", "--map", "fs.png"], "same file"),
+    (["freeswing", "--duration", "0.5", "-o", "fs.csv", "--png", "fs.png", "--map", "fs.png"], "same file"),
+    (["select", "--n-omega", "3", "-q", "-o", "s.csv", "--plot", "s.csv"], "same file"),
 ])
-def test_two_outputs_on_one_path_are_refused(cwd, capsys, argv):
-    refuse(argv, capsys, words=("same file",))
+def test_two_outputs_on_one_path_are_refused(cwd, capsys, argv, word):
+    refuse(argv, capsys, words=(word,))
 
 
 def test_map_bad_plot_omega_is_refused_before_any_table(cwd, capsys):

@@ -46,6 +46,7 @@ def run(args) -> int:
     from exopin.io import atomic_write, plan_outputs, table_bytes
     from exopin.cli import Common
 
+    plan_outputs({"output": args.output}, inputs={"URDF": args.urdf})  # an input as output: refused first
     if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
         args.output = None
     Common.output_path(args.png, (".png",), param="png")

@@ -59,11 +59,11 @@ def run(args) -> int:
     from exopin.io import plan_outputs, write_table
     from exopin.leg.model import load_model
 
+    plan_outputs({"output": args.output, "table": args.table}, inputs={"LOG": args.log, "base": args.base})
     for path, what in ((args.output, "output"), (args.table, "table")):
         if path is not None:
             Common.output_path(path, (".urdf", ".xml") if what == "output" else Common.TABLE_SUFFIXES,
                                param=what)
-    plan_outputs({"output": args.output, "table": args.table}, inputs={"LOG": args.log, "base": args.base})
     if args.base is not None:
         if args.thigh is not None or args.shank is not None:
             raise IdentificationError("base: give either --base or --thigh/--shank, not both")

@@ -31,9 +31,9 @@ def run(args) -> int:
 
     from exopin.cli import Common
 
+    plan_outputs({"output": args.output}, inputs={f"URDF {u!r}": u for u in args.urdfs})
     if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
         args.output = None
-    plan_outputs({"output": args.output}, inputs={f"URDF {u!r}": u for u in args.urdfs})
     from exopin.dynamics.trajectory import check_samples
     from exopin.limits import check_work
 

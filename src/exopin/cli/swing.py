@@ -22,9 +22,9 @@ def run(args) -> int:
 
     from exopin.cli import Common
 
+    plan_outputs({"output": args.output}, inputs={"URDF": args.urdf, "trajectory": args.trajectory})
     if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
         args.output = None
-    plan_outputs({"output": args.output}, inputs={"URDF": args.urdf, "trajectory": args.trajectory})
     leg = Common.leg_from_args(args)
     samples = Common.samples_from_args(args, leg)
     if samples.q.shape[1] == 2:

@@ -51,9 +51,9 @@ def run(args) -> int:
     from exopin.exceptions import ValidationError
     from exopin.io import atomic_write, plan_outputs, write_table
 
+    plan_outputs({"output": args.output, "report": args.report}, inputs={"URDF": args.urdf})
     Common.output_path(args.output, Common.TABLE_SUFFIXES)
     Common.output_path(args.report, (".md", ".txt"), param="report")
-    plan_outputs({"output": args.output, "report": args.report}, inputs={"URDF": args.urdf})
     if not (math.isfinite(args.tol) and 0 < args.tol <= 1):
         raise ValidationError(f"tol: must be a finite number in (0, 1], got {args.tol!r}")
     omegas = tuple(check_omega(w, param="omega") for w in args.omega) if args.omega else DEFAULT_OMEGAS
