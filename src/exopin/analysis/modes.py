@@ -151,9 +151,15 @@ def measure_modes(swing: FreeSwing, leg: LegModel | LegDesign | str | None = Non
     return out
 
 
+INTEGRATORS = ("batch", "reference")
+"""``batch``: every swing of a table in one vectorised integrator
+(:mod:`exopin.dynamics.forward_batch`); ``reference``: one ``solve_ivp`` per swing
+(:func:`exopin.dynamics.forward.simulate`). They agree to 1e-8 rad (tests)."""
+
+
 def mode_table(leg: LegModel | LegDesign | str | None = None, *, release_deg: float = 1.0,
                release: str = "modes", duration: float = 10.0, coulomb: bool = False,
-               label: str | None = None, **kw) -> pd.DataFrame:
+               label: str | None = None, integrator: str = "batch", **kw) -> pd.DataFrame:
     """Simulated against linearised modes for one leg, one row per mode.
 
     Columns: ``design, mode, omega_n`` (undamped, with Je), ``omega_d_lin, zeta_lin,
@@ -166,52 +172,72 @@ def mode_table(leg: LegModel | LegDesign | str | None = None, *, release_deg: fl
     is not buried under the other one; any other :data:`RELEASES` value measures both
     modes in one run. By default a small release (1 deg) without Coulomb friction,
     where the linearised model applies (Coulomb friction stops a small swing at once).
+    ``integrator`` is one of :data:`INTEGRATORS`.
     """
+    leg = as_leg(leg)
+    return mode_tables({label or leg.name: leg}, release_deg=release_deg, release=release,
+                       duration=duration, coulomb=coulomb, integrator=integrator, **kw)
+
+
+def mode_tables(designs: dict[str, LegModel | LegDesign | str], *, release_deg: float = 1.0,
+                release: str = "modes", duration: float = 10.0, coulomb: bool = False,
+                integrator: str = "batch", **kw) -> pd.DataFrame:
+    """:func:`mode_table` of several designs (label -> design), every swing simulated together
+    with ``integrator="batch"``; the rows in the order of ``designs``."""
     import pandas as pd
 
-    leg = as_leg(leg)
-    lin = linear_modes(leg, damping=kw.get("viscous", True))
-    nmodes = len(lin.omega_n)
-    if release == "modes":
-        meas = []
-        for i in range(nmodes):
-            if not lin.oscillatory[i]:
-                meas.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, 0, 0.0, math.nan))
-                continue
-            sw = free_swing(leg, release_deg, release=f"mode{i + 1}", duration=duration,
-                            coulomb=coulomb, **kw)
-            meas.append(measure_modes(sw, modes=lin)[i])
+    if integrator not in INTEGRATORS:
+        raise SimulationError(f"integrator: must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
+    legs = {k: as_leg(d) for k, d in designs.items()}
+    lins = {k: linear_modes(leg, damping=kw.get("viscous", True)) for k, leg in legs.items()}
+    runs = []  # (label, mode index or None for both, release)
+    for k, leg in legs.items():
+        if release == "modes":
+            runs += [(k, i, f"mode{i + 1}") for i in range(len(lins[k].omega_n)) if lins[k].oscillatory[i]]
+        else:
+            runs.append((k, None, release))
+    if integrator == "batch":
+        from exopin.dynamics.forward_batch import free_swings
+
+        swings = free_swings([legs[k] for k, _, _ in runs], release_deg, [r for _, _, r in runs],
+                             duration=duration, coulomb=coulomb, **kw) if runs else []
     else:
-        sw = free_swing(leg, release_deg, release=release, duration=duration, coulomb=coulomb, **kw)
-        meas = measure_modes(sw, modes=lin)
+        swings = [free_swing(legs[k], release_deg, release=r, duration=duration, coulomb=coulomb, **kw)
+                  for k, _, r in runs]
+    measured: dict[str, dict[int, ModeMeasurement]] = {k: {} for k in legs}
+    for (k, i, _), sw in zip(runs, swings):
+        ms = measure_modes(sw, modes=lins[k])
+        for m in (ms if i is None else [ms[i]]):
+            measured[k][m.mode - 1] = m
     rows = []
-    for i, m in enumerate(meas):
-        wl = float(lin.omega_d[i])
-        dl = float(lin.decrement[i])
-        rows.append({
-            "design": label or leg.name, "mode": i + 1, "je_hip": float(leg.armature[0]),
-            "ratio": float(leg.ratio[0]),
-            "b_hip": float(leg.viscous[0]), "omega_n": float(lin.omega_n[i]),
-            "omega_d_lin": wl, "zeta_lin": float(lin.zeta[i]), "decrement_lin": dl,
-            "omega_d_sim": m.omega_d, "decrement_sim": m.decrement, "zeta_sim": m.zeta,
-            "extrema": m.extrema,
-            "freq_rel_err": (m.omega_d / wl - 1.0) if wl > 0 and math.isfinite(m.omega_d) else math.nan,
-            "decrement_rel_err": ((m.decrement / dl - 1.0) if dl > 0 and math.isfinite(m.decrement)
-                                  else math.nan),
-        })
+    for k, leg in legs.items():
+        lin = lins[k]
+        for i in range(len(lin.omega_n)):
+            m = measured[k].get(i, ModeMeasurement(i + 1, math.nan, math.nan, math.nan, 0, 0.0, math.nan))
+            wl = float(lin.omega_d[i])
+            dl = float(lin.decrement[i])
+            rows.append({
+                "design": k, "mode": i + 1, "je_hip": float(leg.armature[0]),
+                "ratio": float(leg.ratio[0]),
+                "b_hip": float(leg.viscous[0]), "omega_n": float(lin.omega_n[i]),
+                "omega_d_lin": wl, "zeta_lin": float(lin.zeta[i]), "decrement_lin": dl,
+                "omega_d_sim": m.omega_d, "decrement_sim": m.decrement, "zeta_sim": m.zeta,
+                "extrema": m.extrema,
+                "freq_rel_err": (m.omega_d / wl - 1.0) if wl > 0 and math.isfinite(m.omega_d) else math.nan,
+                "decrement_rel_err": ((m.decrement / dl - 1.0) if dl > 0 and math.isfinite(m.decrement)
+                                      else math.nan),
+            })
     return pd.DataFrame(rows)
 
 
 def compare_designs(designs: dict[str, LegDesign] | None = None, *, release_deg: float = 1.0,
-                    duration: float = 10.0, coulomb: bool = False, **kw) -> pd.DataFrame:
-    """:func:`mode_table` for several designs (default: Je x {0, 0.5, 1, 2} at N = 50, 100, 160)."""
-    import pandas as pd
-
+                    duration: float = 10.0, coulomb: bool = False, integrator: str = "batch",
+                    **kw) -> pd.DataFrame:
+    """:func:`mode_tables` for several designs (default: Je x {0, 0.5, 1, 2} at N = 50, 100, 160)."""
     if designs is None:
         designs = default_comparison_designs()
-    frames = [mode_table(d, release_deg=release_deg, duration=duration, coulomb=coulomb,
-                         label=k, **kw) for k, d in designs.items()]
-    return pd.concat(frames, ignore_index=True)
+    return mode_tables(designs, release_deg=release_deg, duration=duration, coulomb=coulomb,
+                       integrator=integrator, **kw)
 
 
 def default_comparison_designs(base: LegDesign = EXOROBOWALKER) -> dict[str, LegDesign]:

@@ -15,7 +15,8 @@ from exopin.leg.model import LegModel
 from exopin.checks import check_number
 from exopin.dynamics.forward import free_swing
 from exopin.dynamics.linear import modes_from_matrices, linear_modes, linearise
-from exopin.analysis.modes import breakaway_angle, compare_designs, default_comparison_designs, mode_table, transparency_map
+from exopin.analysis.modes import (INTEGRATORS, breakaway_angle, compare_designs, default_comparison_designs,
+                                   mode_tables, transparency_map)
 from exopin.plots.freeswing import plot_swing, plot_transparency_map
 from exopin.leg.model import load_model
 
@@ -41,12 +42,13 @@ class ReportSection:
     figures: dict[str, Any] = field(default_factory=dict)
 
 
-def _trend_rows(cases: dict[str, LegDesign], release_deg: float, duration: float):
+def _trend_rows(cases: dict[str, LegDesign], release_deg: float, duration: float, integrator: str):
+    """One row per case: the mode table's simulated and linearised frequencies side by side."""
+    mt = mode_tables(cases, release_deg=release_deg, duration=duration, integrator=integrator)
     rows = []
-    for label, d in cases.items():
-        mt = mode_table(d, release_deg=release_deg, duration=duration, label=label)
+    for label, g in mt.groupby("design", sort=False):
         row: dict[str, Any] = {"case": label}
-        for _, r in mt.iterrows():
+        for _, r in g.iterrows():
             i = int(r["mode"])
             row[f"omega_n{i}"] = r["omega_n"]
             row[f"omega_d{i}_lin"] = r["omega_d_lin"]
@@ -54,6 +56,16 @@ def _trend_rows(cases: dict[str, LegDesign], release_deg: float, duration: float
             row[f"zeta{i}_lin"] = r["zeta_lin"]
         rows.append(row)
     return rows
+
+
+INTEGRATOR_TEXT = {
+    "batch": ("every swing integrated together by the vectorised DOP853 of "
+              "`exopin.dynamics.forward_batch` (closed-form 2-DoF dynamics identified from Pinocchio; "
+              "rtol 1e-10, atol 1e-12; it agrees with the per-design reference `solve_ivp` "
+              "integrator to 1e-8 rad)"),
+    "reference": ("each swing integrated by the reference integrator (SciPy `solve_ivp`, DOP853, "
+                  "Pinocchio `aba`, rtol 1e-10, atol 1e-12)"),
+}
 
 
 def _same(table, a: str, b: str) -> bool:
@@ -69,7 +81,7 @@ def _same(table, a: str, b: str) -> bool:
 def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
                              factors=(0.5, 0.7071, 1.0, 1.4142, 2.0),
                              release_deg: float = 1.0, duration: float = 10.0,
-                             transparency: bool = True) -> ReportSection:
+                             transparency: bool = True, integrator: str = "batch") -> ReportSection:
     """The free-swing section of ``exopin reproduce``: simulated natural frequencies against
     the trends of the paper's Figs. 5 and 7.
 
@@ -84,6 +96,8 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
     (:func:`transparency_map`, :func:`plot_transparency_map`), the simulated-vs-linearised
     table over Je x {0, 0.5, 1, 2} and N = 50, 100, 160 (:func:`compare_designs`), and the
     20 deg release of ``base`` and of its N = 50 variant with every friction on.
+    ``integrator`` (one of :data:`~exopin.analysis.modes.INTEGRATORS`) integrates the swings;
+    the section names it.
 
     Returns:
         a :class:`ReportSection`.
@@ -102,12 +116,16 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
         "l_Shank": lambda r: ideal.scaled(shank=r),
         "l_Thigh and l_Shank": lambda r: ideal.scaled(length=r),
     }
-    rows = []
+    if integrator not in INTEGRATORS:
+        raise SimulationError(f"integrator: must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
+    cases, keys = {}, {}
     for var, make in variables.items():
         for r in factors:
-            for row in _trend_rows({f"{var} R={r:g}": make(r)}, release_deg, duration):
-                row.update({"variable": var, "R": float(r)})
-                rows.append(row)
+            cases[f"{var} R={r:g}"] = make(r)
+            keys[f"{var} R={r:g}"] = (var, float(r))
+    rows = _trend_rows(cases, release_deg, duration, integrator)
+    for row in rows:
+        row["variable"], row["R"] = keys[row["case"]]
     table = pd.DataFrame(rows)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
     markers = {"Je": "o", "N = 100R": "d", "l_Thigh": "x", "l_Shank": "*", "l_Thigh and l_Shank": "s"}
@@ -153,7 +171,8 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
         (f"Small release (each mode released in its own shape, {release_deg:g} deg, {duration:g} s, "
         "Coulomb off, viscous as in each case): the measured damped frequency of each mode "
         "against the linearised one; "
-        f"largest relative difference {errs[0]:.1e} (mode 1), {errs[1]:.1e} (mode 2)."),
+        f"largest relative difference {errs[0]:.1e} (mode 1), {errs[1]:.1e} (mode 2). "
+        f"Integrator: {INTEGRATOR_TEXT[integrator]}."),
         "",
         "| variable | R | mode 1 sim [rad/s] | mode 1 lin | mode 2 sim | mode 2 lin |",
         "|---|---|---|---|---|---|",
@@ -199,7 +218,7 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
     tables: dict[str, Any] = {"trends": table}
     figures: dict[str, Any] = {"trends": fig}
     if transparency:
-        md += _transparency_markdown(base, tables, figures, release_deg, duration)
+        md += _transparency_markdown(base, tables, figures, release_deg, duration, integrator)
     return ReportSection("\n".join(md) + "\n", fig, tables, figures)
 
 
@@ -215,10 +234,10 @@ def _first_overdamped_ratio(leg: LegModel, tmap: pd.DataFrame) -> float | None:
 
 
 def _transparency_markdown(base: LegDesign, tables: dict, figures: dict, release_deg: float,
-                           duration: float) -> list[str]:
+                           duration: float, integrator: str = "batch") -> list[str]:
     leg = load_model(base)
     modes = compare_designs(default_comparison_designs(base), release_deg=release_deg,
-                            duration=duration)
+                            duration=duration, integrator=integrator)
     tmap = transparency_map(leg)
     tables["modes"], tables["map"] = modes, tmap
     figures["transparency_map"] = plot_transparency_map(tmap, design=base, simulated=modes)
@@ -238,9 +257,15 @@ def _transparency_markdown(base: LegDesign, tables: dict, figures: dict, release
         "",
     ]
     rel_rows = []
-    for label, d in (("standard", base), ("N = 50 (Je from eq. 1)", base.with_ratio(50))):
-        lg = load_model(d)
-        sw = free_swing(lg, 20.0, duration=duration)
+    released = (("standard", base), ("N = 50 (Je from eq. 1)", base.with_ratio(50)))
+    rel_legs = [load_model(d) for _, d in released]
+    if integrator == "batch":
+        from exopin.dynamics.forward_batch import free_swings
+
+        rel_swings = free_swings(rel_legs, 20.0, duration=duration)
+    else:
+        rel_swings = [free_swing(lg, 20.0, duration=duration) for lg in rel_legs]
+    for (label, d), lg, sw in zip(released, rel_legs, rel_swings):
         brk = breakaway_angle(lg, lg.coulomb)
         moved = np.degrees(np.abs(sw.q - sw.q[0]).max())
         reversals = sum(e.kind == "reverse" for e in sw.events)
