@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from functools import partial
@@ -65,12 +66,14 @@ def _extrema(t, x, moving, min_gap):
     sgn = np.sign(xd)
     idx = np.nonzero((sgn[:-1] * sgn[1:] < 0) & moving[:-1] & moving[1:])[0]
     tc = t[idx] - xd[idx] * (t[idx + 1] - t[idx]) / (xd[idx + 1] - xd[idx])
-    # the value at the crossing: the parabola through three samples around it
-    ec = np.empty(len(idx))
-    for m, i in enumerate(idx):
-        i0 = min(max(i - 1, 0), len(t) - 3)
-        c = np.polyfit(t[i0:i0 + 3] - t[i], x[i0:i0 + 3], 2)
-        ec[m] = np.polyval(c, tc[m] - t[i])
+    # the value at the crossing: the parabola through three samples around it (Lagrange form)
+    i0 = np.clip(idx - 1, 0, len(t) - 3)
+    t0, t1, t2 = t[i0], t[i0 + 1], t[i0 + 2]
+    x0, x1, x2 = x[i0], x[i0 + 1], x[i0 + 2]
+    u = tc
+    ec = (x0 * (u - t1) * (u - t2) / ((t0 - t1) * (t0 - t2))
+          + x1 * (u - t0) * (u - t2) / ((t1 - t0) * (t1 - t2))
+          + x2 * (u - t0) * (u - t1) / ((t2 - t0) * (t2 - t1)))
     keep_t, keep_e = [], []
     i = 0
     while i < len(tc):  # drop pairs of crossings closer than min_gap (wiggles)
@@ -127,10 +130,14 @@ def measure_modes(swing: FreeSwing, leg: LegModel | LegDesign | str | None = Non
         # keep the regular run of extrema: stop where a half-period departs by more than
         # MAX_SPACING_CHANGE from the median of those before (the mode has decayed into
         # the other mode's nonlinear leakage)
-        d = np.diff(tk)
+        d = np.diff(tk).tolist()
         stop = len(tk)
+        before: list[float] = []  # d[:k], sorted: its median in O(1) per step
         for k in range(1, len(d)):
-            if abs(d[k] / np.median(d[:k]) - 1.0) > MAX_SPACING_CHANGE:
+            bisect.insort(before, d[k - 1])
+            h = len(before) // 2
+            med = before[h] if len(before) % 2 else 0.5 * (before[h - 1] + before[h])
+            if abs(d[k] / med - 1.0) > MAX_SPACING_CHANGE:
                 stop = k + 1
                 break
         tk, ek, a = tk[:stop], ek[:stop], a[:stop]
@@ -188,7 +195,10 @@ def mode_tables(designs: dict[str, LegModel | LegDesign | str], *, release_deg: 
 
     if integrator not in INTEGRATORS:
         raise SimulationError(f"integrator: must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
-    legs = {k: as_leg(d) for k, d in designs.items()}
+    from exopin.dynamics.regressor import kinematic_model
+
+    # a design's model without rendering its URDF (the template's, with its lengths and masses)
+    legs = {k: kinematic_model(d) if isinstance(d, LegDesign) else as_leg(d) for k, d in designs.items()}
     lins = {k: linear_modes(leg, damping=kw.get("viscous", True)) for k, leg in legs.items()}
     runs = []  # (label, mode index or None for both, release)
     for k, leg in legs.items():

@@ -19,6 +19,9 @@ def add_parser(sub, common):
     p.add_argument("--no-sensitivity", action="store_true", help="skip the mass and phase sensitivity tables")
     p.add_argument("--freeswing", action="store_true",
                    help="add the free-swing section: simulated natural frequencies (~15 s)")
+    p.add_argument("--jobs", type=common.number(integer=True), default=None, metavar="N",
+                   help="processes rendering figures and computing the free swing alongside "
+                        "(default: the CPUs; 1: all in one process; same files either way)")
     common.add_quiet(p)
     return p
 
@@ -37,6 +40,6 @@ def run(args) -> int:
                       derivative=args.derivative, torque_metric=f"torque_{args.torque_stat}",
                       power_metric=f"power_{args.power_stat}", engine=args.engine)
     paths = reproduce(args.output, config=cfg, sensitivity=not args.no_sensitivity, freeswing=args.freeswing,
-                      progress=False if args.quiet else None)
+                      progress=False if args.quiet else None, workers=args.jobs)
     print(f"wrote {len(paths)} files to {args.output} (open {paths['report.html']})")
     return 0

@@ -85,6 +85,43 @@ def _draw_minfreq(data: FigureData) -> plt.Figure:
     return fig
 
 
+def render(data: FigureData, config: StudyConfig) -> tuple[bytes, bytes]:
+    """Draw a figure once and render it to ``(png, svg)`` bytes (what a worker of
+    :func:`render_pool` returns; the same bytes in any process)."""
+    fig = draw(data, config)
+    return figure_bytes(fig, "png"), figure_bytes(fig, "svg")
+
+
+def pool_size(workers: int | None = None) -> int:
+    """Worker processes for rendering: ``workers``, or the CPUs this process may use."""
+    if workers is not None:
+        from exopin.checks import check_number
+
+        return int(check_number(workers, param="jobs", unit="processes", low=1, high=256, low_open=False))
+    try:
+        import os
+
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # not on Linux
+        import os
+
+        return max(1, os.cpu_count() or 1)
+
+
+def render_pool(workers: int | None = None):
+    """A process pool for :func:`render` and other jobs of ``reproduce`` (None with one worker:
+    work runs in this process). Forked where the platform allows, so workers start with this
+    process's imports."""
+    n = pool_size(workers)
+    if n < 2:
+        return None
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    method = "fork" if "fork" in mp.get_all_start_methods() else None
+    return ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context(method))
+
+
 def figure_bytes(fig: plt.Figure, fmt: str) -> bytes:
     """Render to PNG or SVG bytes with fixed metadata (same data -> same bytes)."""
     buf = io.BytesIO()

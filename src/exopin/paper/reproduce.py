@@ -27,7 +27,7 @@ from exopin.leg.urdf import render_urdf
 from exopin.paper import report as rp
 from exopin.paper.claims import claims_table, fig8_claims, fig10_claims
 from exopin.paper.figures import all_figures, fig8, fig10
-from exopin.paper.plot import draw, figure_bytes
+from exopin.paper.plot import figure_bytes, render, render_pool
 from exopin.paper.study import FigureData, StudyConfig, compute_figure, frequencies_table, study_markers
 
 MANIFEST = ".exopin-manifest.json"
@@ -86,9 +86,38 @@ def _manifest(folder: Path) -> dict:
         return {}
 
 
+class _Done:
+    """An already computed result with the interface of a future."""
+
+    def __init__(self, value):
+        self.value = value
+
+    def result(self):
+        return self.value
+
+    def done(self) -> bool:
+        return True
+
+
+def _submit(pool, fn, *args):
+    return _Done(fn(*args)) if pool is None else pool.submit(fn, *args)
+
+
+def freeswing_job(base: LegDesign) -> tuple[str, dict[str, bytes], bytes]:
+    """The free-swing section of the report: ``(markdown, {csv name: bytes}, png bytes)``
+    (a job for a worker process: only bytes travel back)."""
+    from exopin.paper.freeswing import freeswing_report_section
+
+    section = freeswing_report_section(base=base, transparency=False)
+    png = figure_bytes(section.figure, "png")
+    plt.close(section.figure)
+    tables = {f"freeswing_{name}.csv": table_bytes(df) for name, df in section.tables.items()}
+    return section.markdown, tables, png
+
+
 def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER, config: StudyConfig | None = None,
               sensitivity: bool = True, freeswing: bool = False,
-              progress: bool | None = None) -> dict[str, Path]:
+              progress: bool | None = None, workers: int | None = None) -> dict[str, Path]:
     """Regenerate the paper's Figs. 4-10, their CSVs, the claims table and the report.
 
     Args:
@@ -99,6 +128,9 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         freeswing: add the free-swing section (simulated natural frequencies against
             the Figs. 5 and 7 trends; ~15 s).
         progress: progress bar (None: only on a terminal).
+        workers: processes that render the figures and compute the free-swing section while
+            this one computes the study (None: the CPUs this process may use; 1: all here).
+            The files are the same bytes whatever the number.
 
     Returns:
         Output name -> path.
@@ -106,13 +138,38 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
     folder = check_output_dir(outdir)
     remove_stale_temps(folder)
     cfg = config or StudyConfig(base=base)
+    pool = render_pool(workers)
+    try:
+        return _reproduce(folder, cfg, sensitivity, freeswing, progress, pool)
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: bool, progress, pool) -> dict[str, Path]:
     manifest = _manifest(folder)
     paths: dict[str, Path] = {}
     disable = (not progress) if progress is not None else None
+    # the free swing (the longest job) starts first, in a worker, while the study is computed here
+    swing_job = _submit(pool, freeswing_job, cfg.base) if freeswing and pool is not None else None
     specs = all_figures(cfg.base)
     markers = study_markers(cfg)
     figures: dict[int, FigureData] = {}
     bar = tqdm(total=len(specs) + 3 + (2 if sensitivity else 0), desc="reproduce", unit="step", disable=disable)
+    pending: list = []
+
+    def flush(block: bool) -> None:
+        """Write the rendered figures, in figure order, as far as they are done."""
+        while pending and (block or pending[0][2] is None or pending[0][2].done()):
+            spec, digest, job = pending.pop(0)
+            if job is not None:
+                png, svg = job.result()
+                atomic_write(folder / f"{spec.key}.png", png)
+                atomic_write(folder / f"{spec.key}.svg", svg)
+            manifest[spec.key] = digest
+            atomic_write(folder / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+            bar.update(1)
+
     for spec in specs:
         data = compute_figure(spec, cfg, markers)
         figures[spec.number] = data
@@ -122,16 +179,11 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         digest = hashlib.sha256(csv + b"\0" + plotted).hexdigest()
         csv_path, png_path, svg_path = (folder / f"{spec.key}.{x}" for x in ("csv", "png", "svg"))
         done = manifest.get(spec.key) == digest and png_path.is_file() and svg_path.is_file()
-        if not done:
-            fig = draw(data, cfg)
-            atomic_write(png_path, figure_bytes(fig, "png"))
-            atomic_write(svg_path, figure_bytes(fig, "svg"))
-            plt.close(fig)
+        job = None if done else _submit(pool, render, data, cfg)
         _write_if_changed(csv_path, csv)
-        manifest[spec.key] = digest
-        atomic_write(folder / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+        pending.append((spec, digest, job))
         paths.update({f"{spec.key}.csv": csv_path, f"{spec.key}.png": png_path, f"{spec.key}.svg": svg_path})
-        bar.update(1)
+        flush(block=False)
 
     urdf_dir = folder / "urdf"
     urdf_dir.mkdir(exist_ok=True)
@@ -140,6 +192,7 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         for case in spec.cases if spec.kind == "curves" else ():
             _write_if_changed(urdf_dir / f"{case.design.name}.urdf", render_urdf(case.design).encode())
     bar.update(1)
+    flush(block=False)
 
     claims = claims_table(figures, cfg)
     freqs = frequencies_table(cfg)
@@ -154,16 +207,15 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         _write_if_changed(folder / name, table_bytes(df))
         paths[name] = folder / name
 
+    flush(block=True)  # the figures the workers were still rendering
+
     title, blocks = report_blocks(cfg, figures, tables)
     if freeswing:
-        from exopin.paper.freeswing import freeswing_report_section
-
-        section = freeswing_report_section(base=cfg.base, transparency=False)
-        _write_if_changed(folder / "freeswing.png", figure_bytes(section.figure, "png"))
-        plt.close(section.figure)
-        for name, df in section.tables.items():
-            _write_if_changed(folder / f"freeswing_{name}.csv", table_bytes(df))
-        blocks += [rp.Block("markdown", section.markdown),
+        markdown, swing_tables, png = (swing_job or _Done(freeswing_job(cfg.base))).result()
+        _write_if_changed(folder / "freeswing.png", png)
+        for name, data in swing_tables.items():
+            _write_if_changed(folder / name, data)
+        blocks += [rp.Block("markdown", markdown),
                    rp.Block("figure", "freeswing.png", caption="Simulated vs linearised natural frequencies "
                                                               "of the unpowered leg (Figs. 5 and 7 trends).")]
         paths["freeswing.png"] = folder / "freeswing.png"
