@@ -35,9 +35,19 @@ Results of every method are checked against the regressor engine on the designs
 both computed (``agreement``: max over designs, metrics and joints of
 ``max_omega |a - b| / max_omega |b|``).
 
+The ``main_job`` workload (``--workloads main_job``) times the whole command
+``exopin reproduce -q -o DIR --freeswing`` end to end (start-up, imports, compute,
+figures, files; a fresh output folder each run) of this checkout next to the same
+command of ``--baseline`` (another checkout, run with its ``src`` first on the path, or
+a venv, run with its ``bin/exopin``), alternating the two ``--repeat`` times in one run;
+it reports each run's wall and CPU time, the median of the per-pair ratios
+(baseline / this) and the ratio of the medians, and checks that both wrote the same
+study CSVs (byte for byte) and free-swing tables (to 1e-6 relative).
+
 Usage::
 
     python tools/bench.py                 # both workloads, 15 s budget for (a) and (b)
+    python tools/bench.py --workloads main_job --baseline ../old-checkout --repeat 5
     python tools/bench.py --quick         # small workloads, a smoke test of this script
     python tools/bench.py --full          # (a) and (b) without a budget (minutes)
 """
@@ -419,12 +429,96 @@ def agreement(a: dict, b: dict) -> dict:
     return out
 
 
+# --------------------------------------------------------------------------- main job
+
+MAIN_JOB = ["reproduce", "-q", "--freeswing"]
+
+
+def main_job_command(where: str | None) -> tuple[list[str], dict[str, str]]:
+    """The ``exopin reproduce --freeswing`` command of a checkout or venv (None: this checkout)."""
+    env = dict(os.environ)
+    env.pop("PYTHONWARNINGS", None)
+    env["MPLBACKEND"] = "Agg"
+    launcher = "import sys; from exopin.cli import main; sys.exit(main())"
+    root = Path(__file__).resolve().parent.parent if where is None else Path(where).resolve()
+    if (root / "src" / "exopin").is_dir():
+        env["PYTHONPATH"] = str(root / "src")
+        return [sys.executable, "-c", launcher], env
+    for exe in (root / "bin" / "exopin", root / ".venv" / "bin" / "exopin"):
+        if exe.is_file():
+            env.pop("PYTHONPATH", None)
+            return [str(exe)], env
+    raise SystemExit(f"bench: --baseline {where}: neither a checkout (src/exopin) nor a venv (bin/exopin)")
+
+
+def _timed(cmd: list[str], env: dict[str, str], out: str) -> dict:
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    r = subprocess.run([*cmd, *MAIN_JOB, "-o", out], env=env, capture_output=True, text=True, check=False)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return {"wall_s": wall, "cpu_s": cpu, "exit_status": r.returncode,
+            **({"stderr": r.stderr[-500:]} if r.returncode else {})}
+
+
+def _same_outputs(a: Path, b: Path) -> dict:
+    """Study CSVs byte for byte; free-swing tables to 1e-6 relative (another integrator may differ)."""
+    import pandas as pd
+
+    names = sorted(p.name for p in a.glob("*.csv"))
+    differ, close = [], {}
+    for name in names:
+        if not (b / name).is_file():
+            differ.append(name)
+        elif name.startswith("freeswing_"):
+            x, y = pd.read_csv(a / name), pd.read_csv(b / name)
+            num = x.select_dtypes("number").columns
+            rel = float(((x[num] - y[num]).abs() / y[num].abs().clip(lower=1e-300)).max().max())
+            close[name] = rel
+            if not rel <= 1e-6:
+                differ.append(name)
+        elif (a / name).read_bytes() != (b / name).read_bytes():
+            differ.append(name)
+    return {"csv_files": len(names), "differ": differ, "freeswing_max_rel_diff": close}
+
+
+def run_main_job(baseline: str, repeat: int, tmp: str) -> dict:
+    import statistics
+
+    ours, ours_env = main_job_command(None)
+    base, base_env = main_job_command(baseline)
+    runs: dict[str, list] = {"this": [], "baseline": []}
+    for i in range(repeat):
+        order = (("this", ours, ours_env), ("baseline", base, base_env))
+        for who, cmd, env in (order if i % 2 == 0 else order[::-1]):  # alternate who goes first
+            runs[who].append(_timed(cmd, env, os.path.join(tmp, f"main_job_{who}_{i}")))
+    ok = all(r["exit_status"] == 0 for rs in runs.values() for r in rs)
+    entry: dict = {"command": "exopin " + " ".join(MAIN_JOB) + " -o DIR (fresh DIR each run)",
+                   "baseline": str(Path(baseline).resolve()), "repeat": repeat, "runs": runs}
+    if ok:
+        pairs = [b["wall_s"] / t["wall_s"] for t, b in zip(runs["this"], runs["baseline"])]
+        cpu_pairs = [b["cpu_s"] / t["cpu_s"] for t, b in zip(runs["this"], runs["baseline"])]
+        med = {w: statistics.median(r["wall_s"] for r in runs[w]) for w in runs}
+        entry.update({
+            "median_wall_s": med,
+            "speedup_median_of_pair_ratios": statistics.median(pairs),
+            "speedup_ratio_of_medians": med["baseline"] / med["this"],
+            "speedup_pair_ratios": pairs,
+            "cpu_time_speedup_median_of_pair_ratios": statistics.median(cpu_pairs),
+            "outputs": _same_outputs(Path(tmp) / "main_job_this_0", Path(tmp) / "main_job_baseline_0"),
+        })
+    return entry
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="small workloads (smoke test of this script)")
     ap.add_argument("--full", action="store_true", help="run (a) and (b) to the end (no time budget)")
     ap.add_argument("--budget", type=float, default=15.0, help="seconds for (a) and (b) per workload (15)")
-    ap.add_argument("--workloads", default="reproduce,design_map", help="comma-separated: reproduce, design_map")
+    ap.add_argument("--workloads", default="reproduce,design_map",
+                    help="comma-separated: reproduce, design_map, main_job (needs --baseline)")
+    ap.add_argument("--baseline", help="main_job: another checkout or venv to time side by side")
     ap.add_argument("--repeat", type=int, default=3,
                     help="runs of each fast measurement, in fresh processes; the median is reported (3)")
     ap.add_argument("--no-cli", action="store_true", help="skip timing the whole `exopin reproduce` command")
@@ -458,8 +552,16 @@ def main(argv=None) -> int:
         ],
         "workloads": {},
     }
+    names = [s.strip() for s in args.workloads.split(",") if s.strip()]
     with tempfile.TemporaryDirectory(prefix="exopin-bench-") as tmp:
-        for wl in [s.strip() for s in args.workloads.split(",") if s.strip()]:
+        if "main_job" in names:
+            if not args.baseline:
+                raise SystemExit("bench: the main_job workload needs --baseline (a checkout or venv)")
+            report["main_job"] = run_main_job(args.baseline, args.repeat, tmp)
+            names.remove("main_job")
+            if not names:
+                args.no_cli = True
+        for wl in names:
             designs, w, n, desc = workload(wl, args.quick)
             entry = {"designs": len(designs), "omegas": len(w), "samples_per_period": n,
                      "samples": len(designs) * len(w) * n, **desc, "methods": {}}
@@ -494,8 +596,9 @@ def main(argv=None) -> int:
                 entry["agreement_detail_plain_loop"] = agreement(saved.get("plain_loop", saved["regressor"]),
                                                                  saved["regressor"])
             report["workloads"][wl] = entry
-        rc = spawn_median(args, "reproduce_compute", repeat=args.repeat, key="compute_total_s")
-        report["reproduce_compute"] = rc
+        rc = spawn_median(args, "reproduce_compute", repeat=args.repeat, key="compute_total_s") if names else {}
+        if names:
+            report["reproduce_compute"] = rc
         if not args.no_cli:
             exe = Path(sys.executable).with_name("exopin")
             cmd = [str(exe), "reproduce", "-q", "-o", os.path.join(tmp, "study")]
@@ -530,6 +633,12 @@ def main(argv=None) -> int:
         v = rc["compute_total_s"]
         targets["exopin reproduce: compute < 1 s (plots excluded)"] = {
             "value": v, "cpu_seconds": rc.get("compute_total_cpu_s"), "met": v < 1.0}
+    mj = report.get("main_job", {})
+    if "speedup_median_of_pair_ratios" in mj:
+        v = mj["speedup_median_of_pair_ratios"]
+        targets["main job (reproduce --freeswing): >= 5x the baseline, side by side"] = {
+            "value": v, "ratio_of_medians": mj["speedup_ratio_of_medians"], "met": v >= 5.0,
+            "same_outputs": not mj["outputs"]["differ"]}
     report["targets"] = targets
     if args.quick:
         report["notes"].append("--quick: small workloads; the targets refer to the full ones")

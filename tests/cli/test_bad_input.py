@@ -1,16 +1,20 @@
 """The bad-input matrix (issue 7): every CLI command x every class of bad input.
 
-Each cell runs the venv's ``exopin`` as a subprocess in a fresh temporary
-folder (its working directory; every input and output path lies inside it),
-several cells at a time, and checks that
+Each cell runs ``exopin`` in a fresh temporary folder (its working directory;
+every input and output path lies inside it): most cells call the CLI's
+``main(argv)`` in this process (working directory, stdin, stdout and stderr
+swapped for the call; no Python start-up per cell), one after the other; the
+controls and the few cells of :data:`SUBPROCESS_CELLS` run the venv's ``exopin``
+as a real subprocess, several at a time, meanwhile. Every cell checks that
 
 * the exit status is 2 (usage) or 1 (input);
 * stderr is exactly one line, naming the problem (a keyword of the case);
 * there is no Python traceback;
 * no file is left behind (the folder's recursive listing, sizes included, is
   the same before and after);
-* it finishes within 5 s (the child's CPU time, which does not depend on what else the
-  machine runs; on an idle machine the wall clock is held to 5 s too, see :func:`wall_limit`).
+* it finishes within 5 s (CPU time: the child's, or this process's during the call, which
+  does not depend on what else the machine runs; on an idle machine a subprocess's wall
+  clock is held to 5 s too, see :func:`wall_limit`).
 
 The matrix is data: :data:`COMMANDS` says, per command, the valid base
 arguments and how to inject each input class (which option takes a number,
@@ -27,13 +31,16 @@ show without ``-s``).
 from __future__ import annotations
 
 import argparse
+import io
 import os
 import shutil
 import subprocess
 import sys
 import threading
 import time
+import traceback
 from collections.abc import Callable
+from contextlib import redirect_stderr, redirect_stdout
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -46,6 +53,16 @@ MAX_WALL = 30.0
 CONTROL_WALL = 300.0
 """Wall limit of a control run (a valid invocation does real work)."""
 WORKERS = max(2, min(4, os.cpu_count() or 2))
+SUBPROCESS_CELLS = frozenset({
+    ("number: NaN", "urdf"),
+    ("unknown option", "reproduce"),
+    ("urdf: billion laughs", "swing"),
+    ("output: unwritable", "variants"),
+    ("required input absent", "map"),
+    ("urdf: file missing", "identify"),
+})
+"""(case, command) cells that run as real subprocesses, besides every control; the other
+cells call ``exopin.cli.main`` in this process."""
 
 # -- the commands -----------------------------------------------------------------------------
 
@@ -355,6 +372,40 @@ def run_exopin_timed(argv: list[str], cwd: Path, env: dict, *,
     return (None if killed else proc.returncode), err, dt, usage.ru_utime + usage.ru_stime
 
 
+def run_exopin_inprocess(argv: list[str], cwd: Path) -> tuple[int, str, float, float]:
+    """Call ``exopin.cli.main(argv)`` in this process with ``cwd`` as working directory, an empty
+    stdin and captured stdout/stderr: (exit status, stderr, wall s, CPU s of this process).
+
+    An exception escaping ``main`` (a bug: the console script would print a traceback and exit
+    with status 1) is reported the same way."""
+    from exopin.cli import main
+
+    err, out = io.StringIO(), io.StringIO()
+    here = os.getcwd()
+    stdin = sys.stdin
+    t0, c0 = time.monotonic(), time.process_time()
+    os.chdir(cwd)
+    sys.stdin = io.StringIO("")
+    try:
+        with redirect_stderr(err), redirect_stdout(out):
+            try:
+                code = main(list(argv))
+            except SystemExit as e:
+                code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+            except BaseException:  # noqa: BLE001 - a bug: report it as the console script would
+                err.write(traceback.format_exc())
+                code = 1
+    finally:
+        sys.stdin = stdin
+        os.chdir(here)
+    return int(code), err.getvalue(), time.monotonic() - t0, time.process_time() - c0
+
+
+def in_subprocess(command: str, case: Case | None) -> bool:
+    """Whether a cell runs as a real subprocess (every control, and :data:`SUBPROCESS_CELLS`)."""
+    return case is None or (case.name, command) in SUBPROCESS_CELLS
+
+
 def _make_unwritable(folder: Path) -> bool:
     """Make ``folder`` unwritable for this user; False if that is impossible (e.g. root w/o chattr)."""
     folder.chmod(0o555)
@@ -492,7 +543,10 @@ def run_cell(command: str, case: Case | None, cwd: Path) -> Cell:
             return cell
     before = listing(cwd)
     try:
-        code, err, dt, cpu = run_exopin_timed(argv, cwd, _child_env(), control=case is None)
+        if in_subprocess(command, case):
+            code, err, dt, cpu = run_exopin_timed(argv, cwd, _child_env(), control=case is None)
+        else:
+            code, err, dt, cpu = run_exopin_inprocess(argv, cwd)
     finally:
         if locked is not None:
             _release(locked)
@@ -545,11 +599,22 @@ def matrix(tmp_path_factory):
             folder = root / f"c{ci:02d}_{command}"
             folder.mkdir()
             jobs.append((command, case, folder))
-    jobs.sort(key=lambda j: j[1] is not None)  # the slow controls first, so the pool stays busy
     t0 = time.monotonic()
+    sub = [j for j in jobs if in_subprocess(j[0], j[1])]
+    here = [j for j in jobs if not in_subprocess(j[0], j[1])]
+    sub.sort(key=lambda j: j[1] is not None)  # the slow controls first, so the pool stays busy
+    # the subprocesses run in threads (their working directory is given to Popen) while this
+    # thread calls main() cell after cell (it alone changes the working directory)
     with ThreadPoolExecutor(max_workers=WORKERS) as pool:
-        cells = list(pool.map(lambda job: run_cell(*job), jobs))
+        futures = [pool.submit(run_cell, *job) for job in sub]
+        done_here = {id(job): run_cell(*job) for job in here}
+        done_sub = {id(job): f.result() for job, f in zip(sub, futures)}
+    cells = [done_here.get(id(job)) or done_sub[id(job)] for job in jobs]
     return commands, cells, time.monotonic() - t0
+
+
+def _case(name: str) -> Case:
+    return next(c for c in CASES if c.name == name)
 
 
 def render_table(commands: list[str], cells: list[Cell]) -> str:
@@ -579,7 +644,8 @@ def test_bad_input_matrix(matrix, capsys):
     summary = (f"bad-input matrix: {len(CASES)} cases x {len(commands)} commands = {len(bad)} applicable cells "
                f"tried, {len(passed)} passed, {len(bad) - len(passed)} failed; controls "
                f"{sum(c.ok for c in controls)}/{len(controls)} ok; slowest bad-input run {slowest:.2f} s CPU; "
-               f"wall {seconds:.0f} s with {WORKERS} workers (load {os.getloadavg()[0]:.1f} on "
+               f"wall {seconds:.0f} s ({sum(in_subprocess(c.command, None if c.case == CONTROL else _case(c.case)) for c in cells)} "
+               f"cells as subprocesses on {WORKERS} workers, the rest in-process; load {os.getloadavg()[0]:.1f} on "
                f"{os.cpu_count()} CPUs)")
     failures = [f"  {c.case} / {c.command}: {r.why}\n    exopin {' '.join(r.argv)}\n    stderr: {r.stderr[-300:]!r}"
                 for c in cells if c.applicable for r in c.runs if not r.ok]
