@@ -16,7 +16,6 @@ import os
 from dataclasses import replace
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import pandas as pd
 from tqdm.auto import tqdm
 
@@ -110,7 +109,6 @@ def freeswing_job(base: LegDesign) -> tuple[str, dict[str, bytes], bytes]:
 
     section = freeswing_report_section(base=base, transparency=False)
     png = figure_bytes(section.figure, "png")
-    plt.close(section.figure)
     tables = {f"freeswing_{name}.csv": table_bytes(df) for name, df in section.tables.items()}
     return section.markdown, tables, png
 
