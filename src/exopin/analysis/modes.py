@@ -118,7 +118,8 @@ def measure_modes(swing: FreeSwing, leg: LegModel | LegDesign | str | None = Non
         if not modes.oscillatory[i]:
             out.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, 0, 0.0, math.nan))
             continue
-        z = x @ modes.left[i]
+        u = modes.left[i]
+        z = x @ np.real(u) + 1j * (x @ np.imag(u))  # real x: two real products (no complex cast)
         xr = np.real(z) if np.abs(np.real(z)).max() >= np.abs(np.imag(z)).max() * 1e-3 else np.imag(z)
         w_ref = modes.omega_d[i]
         min_gap = 0.3 * math.pi / w_ref if w_ref > 0 else 0.0

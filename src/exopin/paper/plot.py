@@ -18,6 +18,17 @@ LABELS = METRIC_LABELS
 JOINT_TITLES = {"hip": "hip", "knee": "knee"}
 
 
+def _agg_figure(**kwargs) -> Figure:
+    """A figure outside pyplot (:func:`exopin.plots.style.new_figure`) on its own Agg canvas:
+    its layout pass and its PNG share one renderer (and its text-metrics cache) instead of a
+    throw-away draw to find a renderer; the bytes are the same."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = style.new_figure(**kwargs)
+    FigureCanvasAgg(fig)
+    return fig
+
+
 def draw(data: FigureData, config: StudyConfig) -> Figure:
     """Draw a figure in the paper's panel layout."""
     spec: FigureSpec = data.spec
@@ -26,7 +37,7 @@ def draw(data: FigureData, config: StudyConfig) -> Figure:
             return _draw_minfreq(data)
         rows = len(spec.panels) // 2
         # a Figure outside pyplot: no backend is chosen or switched (a notebook keeps its own)
-        fig = style.new_figure(figsize=(10, 3.3 * rows + 0.6))
+        fig = _agg_figure(figsize=(10, 3.3 * rows + 0.6))
         axes = fig.subplots(rows, 2, squeeze=False)
         w = data.result.omegas
         for ax, panel in zip(axes.flat, spec.panels):
@@ -53,7 +64,7 @@ def draw(data: FigureData, config: StudyConfig) -> Figure:
 
 def _draw_minfreq(data: FigureData) -> Figure:
     spec = data.spec
-    fig = style.new_figure(figsize=(10, 4.0))
+    fig = _agg_figure(figsize=(10, 4.0))
     axes = fig.subplots(1, 2)
     r = np.asarray(spec.factors)
     for j, (ax, joint) in enumerate(zip(axes, ("hip", "knee"))):
