@@ -382,8 +382,9 @@ def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_p
     monkeypatch.setattr(mod, "figure_bytes", figure_bytes)
     monkeypatch.setattr(plot, "figure_bytes", figure_bytes)
     with pytest.raises(KeyboardInterrupt):
-        reproduce(out, config=cfg, sensitivity=False, progress=False)
-    assert sorted(files(out)) == ["fig4.png"]
+        reproduce(out, config=cfg, sensitivity=False, progress=False, workers=1)
+    # a figure's PNG and SVG are both rendered before either is written (plot.render)
+    assert sorted(files(out)) == []
     _assert_complete(out, reference)
 
     # 2. interrupted inside a write: the fifth fsync (fig5.png, after fig4's PNG, SVG, CSV and manifest)
@@ -399,14 +400,14 @@ def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_p
 
     monkeypatch.setattr(os, "fsync", fsync)
     with pytest.raises(KeyboardInterrupt):
-        reproduce(out, config=cfg, sensitivity=False, progress=False)
+        reproduce(out, config=cfg, sensitivity=False, progress=False, workers=1)
     monkeypatch.setattr(os, "fsync", real_fsync)
     assert sorted(files(out)) == [".exopin-manifest.json", "fig4.csv", "fig4.png", "fig4.svg"]
     _assert_complete(out, reference)
 
     # 3. a temp file a killed process left behind is removed; the rerun completes everything
     (out / f"{TMP_PREFIX}stale.png").write_bytes(b"\x89PNG half")
-    reproduce(out, config=cfg, sensitivity=False, progress=False)
+    reproduce(out, config=cfg, sensitivity=False, progress=False, workers=1)
     assert files(out) == reference
 
 
@@ -460,3 +461,28 @@ def test_markdown_sections_become_html_tables():
     assert "<table><tr><th>a</th><th>b</th></tr><tr><td>1</td><td>x&lt;y</td></tr></table>" in page
     assert "<p>after</p>" in page and "|---|" not in page
     assert "<ul><li>one cont.</li><li>two</li></ul>" in page
+
+
+# -- (f) the process pool ------------------------------------------------------------------------
+
+def test_same_files_whatever_the_number_of_workers(quick, exopin_exe, tmp_path):
+    """Figures rendered in worker processes (the default) or all in one process: the same bytes."""
+    cli_reproduce(exopin_exe, tmp_path / "one", "--jobs", "1")
+    assert files(tmp_path / "one") == files(quick[0])
+
+
+def test_freeswing_section_in_a_worker_equals_in_process(tmp_path):
+    cfg = quick_config()
+    a, b = tmp_path / "pool", tmp_path / "here"
+    reproduce(a, config=cfg, sensitivity=False, freeswing=True, progress=False, workers=2)
+    reproduce(b, config=cfg, sensitivity=False, freeswing=True, progress=False, workers=1)
+    fa, fb = files(a), files(b)
+    assert fa == fb and "freeswing_trends.csv" in fa and "freeswing.png" in fa
+    assert b"vectorised DOP853" in fa["report.md"]
+
+
+def test_jobs_is_checked(tmp_path):
+    from exopin.exceptions import ParameterError
+
+    with pytest.raises(ParameterError, match="jobs"):
+        reproduce(tmp_path / "x", config=quick_config(), sensitivity=False, progress=False, workers=0)

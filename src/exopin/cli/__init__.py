@@ -191,12 +191,31 @@ class Common:
         p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
 
 
-def build_parser(only: str | None = None) -> Parser:
+class _Listed(Exception):
+    """Raised by :class:`_ListOnly` once a command has named itself."""
+
+
+class _ListOnly:
+    """Stands for the subparsers while only the command list is wanted: records a command's
+    name, help and description, then stops its ``add_parser`` before its options (whose
+    choices may import numpy, pandas, ...)."""
+
+    def __init__(self, sub):
+        self.sub = sub
+
+    def add_parser(self, name, **kw):
+        self.sub.add_parser(name, help=kw.get("help"), description=kw.get("description"))
+        raise _Listed
+
+
+def build_parser(only: str | None = None, *, listing: bool = False) -> Parser:
     """The top-level parser with every available command.
 
     With ``only``, that command gets its full options and the others a bare entry,
     so a command does not pay for importing what the other commands' options need
     (the result of parsing a command line that starts with ``only`` is the same).
+    With ``listing`` (a command line that names no command: ``exopin --help``, a usage
+    error), every command is listed with its help but none gets its options.
     """
     parser = Parser(prog="exopin", description="Actuator design for gait-training exoskeletons "
                     "(Andrade & Bonato 2021, ExoRoboWalker).")
@@ -209,6 +228,12 @@ def build_parser(only: str | None = None) -> Parser:
             if e.name == f"{__name__}.{name}":
                 continue
             raise
+        if listing:
+            try:
+                mod.add_parser(_ListOnly(sub), Common)
+            except _Listed:
+                pass
+            continue
         if only is not None and name != only:
             sub.add_parser(name)
             continue
@@ -267,7 +292,8 @@ def main(argv: list[str] | None = None) -> int:
     warnings.showwarning = _one_line_warning
     warnings.simplefilter("always", ExopinWarning)
     words = sys.argv[1:] if argv is None else list(argv)
-    parser = build_parser(only=_command_of(words))
+    only = _command_of(words)
+    parser = build_parser(only=only, listing=only is None)
     try:
         args = parser.parse_args(words)
     except SystemExit as e:

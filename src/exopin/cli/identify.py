@@ -20,14 +20,14 @@ def _fix(text: str) -> tuple[str, float]:
 
 
 def add_parser(sub, common):
-    from exopin.actuators.identify import DERIVATIVE_RULES
-
     p = sub.add_parser(
         "identify", help="fit masses, Je and friction to a log; write the identified URDF",
         description="Fit m1, m2, Je, tau_c and b of hip and knee to a bench log (columns t, q_hip, "
                     "q_knee, tau_hip, tau_knee as exopin swing writes them; optional qd_*, qdd_*) by "
                     "bounded linear least squares on the joint-torque regressor, for known lengths. "
                     "Several recordings may be joined: time may jump.")
+    # what the options need, imported only once the command is being built in full
+    from exopin.actuators.identify import DERIVATIVE_RULES
     p.add_argument("log", metavar="LOG.csv", help="the log")
     p.add_argument("-o", "--output", metavar="ID.urdf", help="URDF of the identified design to write")
     p.add_argument("--table", metavar="CSV", help="also write the estimates as CSV")

@@ -87,9 +87,6 @@ def _omega_list(text: str):
 
 
 def add_parser(sub, common):
-    from exopin.analysis.metrics import METRICS
-    from exopin.analysis.sweep import ENGINES
-
     p = sub.add_parser("map", help="design map: a metric over two design parameters and omega",
                        description="Evaluate one metric for every design of a grid of two design parameters "
                                    "(applied to the standard design, or to the design options below) at every "
@@ -97,6 +94,9 @@ def add_parser(sub, common):
                                    "optimum per frequency marked), the optima, and a heat-map figure.",
                        epilog="Axes: NAME=START:STOP:NUM (linear), NAME=START:STOP:NUM:log or NAME=A,B,C, "
                               "e.g. --x ratio=30:200:50 --y mass_scale=0.5:2:50.")
+    # what the options need, imported only once the command is being built in full
+    from exopin.analysis.metrics import METRICS
+    from exopin.analysis.sweep import ENGINES
     p.add_argument("--x", required=True, metavar="NAME=VALUES", help="first design parameter and its values")
     p.add_argument("--y", required=True, metavar="NAME=VALUES", help="second design parameter and its values")
     p.add_argument("--metric", choices=METRICS, default="power_mean_abs", help="metric to map (power_mean_abs)")

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 
 def add_parser(sub, common):
-    from exopin.actuators.selection import AGGREGATES, DEFAULT_N_OMEGA, JOINT_CHOICES, OBJECTIVES
-
     p = sub.add_parser(
         "select", help="rank catalog motor x gear x ratio combinations over a frequency band",
         description="Sweep every motor x gear x ratio of an actuator catalog over a band of leg "
                     "frequencies, check peak torque, RMS torque and speed against each actuator, rank "
                     "the feasible ones by an objective, and write the ranking (CSV) and a Pareto plot "
                     "(objective vs actuator mass).")
+    # what the options need, imported only once the command is being built in full
+    from exopin.actuators.selection import AGGREGATES, DEFAULT_N_OMEGA, JOINT_CHOICES, OBJECTIVES
     p.add_argument("--catalog", action="append", metavar="TOML",
                    help="catalog file (repeatable; 'builtin' is the shipped catalog, the default)")
     p.add_argument("--list", action="store_true", help="print the catalog's motors and gears and exit")

@@ -158,12 +158,13 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
 
     def flush(block: bool) -> None:
         """Write the rendered figures, in figure order, as far as they are done."""
-        while pending and (block or pending[0][2] is None or pending[0][2].done()):
-            spec, digest, job = pending.pop(0)
+        while pending and (block or pending[0][3] is None or pending[0][3].done()):
+            spec, digest, csv, job = pending.pop(0)
             if job is not None:
                 png, svg = job.result()
                 atomic_write(folder / f"{spec.key}.png", png)
                 atomic_write(folder / f"{spec.key}.svg", svg)
+            _write_if_changed(folder / f"{spec.key}.csv", csv)
             manifest[spec.key] = digest
             atomic_write(folder / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
             bar.update(1)
@@ -178,8 +179,7 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
         csv_path, png_path, svg_path = (folder / f"{spec.key}.{x}" for x in ("csv", "png", "svg"))
         done = manifest.get(spec.key) == digest and png_path.is_file() and svg_path.is_file()
         job = None if done else _submit(pool, render, data, cfg)
-        _write_if_changed(csv_path, csv)
-        pending.append((spec, digest, job))
+        pending.append((spec, digest, csv, job))
         paths.update({f"{spec.key}.csv": csv_path, f"{spec.key}.png": png_path, f"{spec.key}.svg": svg_path})
         flush(block=False)
 
