@@ -98,6 +98,7 @@ class Command:
 
 COMMANDS: dict[str, Command] = {
     "urdf": Command(number="--thigh", output=("file", "leg.urdf")),
+    "mjcf": Command(number="--thigh", output=("file", "leg.xml")),
     "variants": Command(base=("--ratio", "50,80", "-q"), number="--ratio", output=("dir", "variants"),
                         required=(("-o",),), name=None),
     "swing": Command(base=("--omega", "4"), number="--omega", urdf="positional", output=("file", "swing.csv"),
@@ -118,6 +119,8 @@ COMMANDS: dict[str, Command] = {
                       name=None),
     "identify": Command(base=("log.csv",), number="--thigh", urdf="--base", output=("file", "id.urdf"),
                         required=(("log.csv",),), inputs=("log.csv",)),
+    "explore": Command(base=("--lengths", "0.42", "--samples", "64"), number="--samples",
+                       output=("file", "explorer.html"), required=(("-o",),), name=None),
 }
 """Every command the parser registers needs an entry (``test_every_command_has_an_entry``)."""
 

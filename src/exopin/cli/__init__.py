@@ -18,8 +18,8 @@ import warnings
 
 from exopin.exceptions import ExopinError, ExopinWarning
 
-COMMANDS = ("urdf", "variants", "swing", "sweep", "reproduce", "view", "map", "validate",
-            "freeswing", "select", "identify")
+COMMANDS = ("urdf", "mjcf", "variants", "swing", "sweep", "reproduce", "view", "map", "validate",
+            "freeswing", "select", "identify", "explore")
 
 _UNIT_SCALE = {
     "m": {"m": 1.0, "cm": 0.01, "mm": 0.001},
