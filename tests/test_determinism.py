@@ -16,6 +16,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ARGS = ("reproduce", "--no-sensitivity", "--n-omega", "50", "-q")
 
 
@@ -60,6 +62,7 @@ def test_the_check_catches_a_non_deterministic_writer(tmp_path):
     assert differences(tmp_path / "one", tmp_path / "one") == []
 
 
+@pytest.mark.slow
 def test_two_reproduce_runs_are_byte_identical(tmp_path):
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()

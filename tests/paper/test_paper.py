@@ -465,12 +465,14 @@ def test_markdown_sections_become_html_tables():
 
 # -- (f) the process pool ------------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_same_files_whatever_the_number_of_workers(quick, exopin_exe, tmp_path):
     """Figures rendered in worker processes (the default) or all in one process: the same bytes."""
     cli_reproduce(exopin_exe, tmp_path / "one", "--jobs", "1")
     assert files(tmp_path / "one") == files(quick[0])
 
 
+@pytest.mark.slow
 def test_freeswing_section_in_a_worker_equals_in_process(tmp_path):
     cfg = quick_config()
     a, b = tmp_path / "pool", tmp_path / "here"
