@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import sys
+
 import numpy as np
 from matplotlib.figure import Figure
 
@@ -98,12 +101,8 @@ def pool_size(workers: int | None = None) -> int:
 
         return int(check_number(workers, param="jobs", unit="processes", low=1, high=256, low_open=False))
     try:
-        import os
-
         return max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):  # not on Linux
-        import os
-
         return max(1, os.cpu_count() or 1)
 
 
@@ -118,7 +117,41 @@ def render_pool(workers: int | None = None):
     from concurrent.futures import ProcessPoolExecutor
 
     method = "fork" if "fork" in mp.get_all_start_methods() else None
-    return ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context(method))
+    return ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context(method),
+                               initializer=_worker_start, initargs=(os.getpid(),))
+
+
+def _worker_start(parent: int) -> None:
+    """A worker leaves signals to the main process (which stops the workers itself: Ctrl-C
+    and SIGTERM reach the main process, which kills them) and dies with it (SIGKILL of the
+    main process leaves no orphan holding its pipes)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the main process died before the line above
+        os._exit(1)
+
+
+def stop_pool(pool, *, kill: bool) -> None:
+    """Shut a :func:`render_pool` down: wait for idle workers, or (``kill``: the run was
+    interrupted) kill them and drop the queued work."""
+    if pool is None:
+        return
+    if kill:
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            try:
+                proc.kill()
+            except (OSError, AttributeError):
+                pass
+    pool.shutdown(wait=not kill, cancel_futures=True)
 
 
 def figure_bytes(fig: Figure, fmt: str) -> bytes:

@@ -26,7 +26,7 @@ from exopin.leg.urdf import render_urdf
 from exopin.paper import report as rp
 from exopin.paper.claims import claims_table, fig8_claims, fig10_claims
 from exopin.paper.figures import all_figures, fig8, fig10
-from exopin.paper.plot import figure_bytes, render, render_pool
+from exopin.paper.plot import figure_bytes, render, render_pool, stop_pool
 from exopin.paper.study import FigureData, StudyConfig, compute_figure, frequencies_table, study_markers
 
 MANIFEST = ".exopin-manifest.json"
@@ -138,10 +138,12 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
     cfg = config or StudyConfig(base=base)
     pool = render_pool(workers)
     try:
-        return _reproduce(folder, cfg, sensitivity, freeswing, progress, pool)
-    finally:
-        if pool is not None:
-            pool.shutdown(wait=False, cancel_futures=True)
+        paths = _reproduce(folder, cfg, sensitivity, freeswing, progress, pool)
+    except BaseException:
+        stop_pool(pool, kill=True)  # interrupted or failed: no worker outlives the run
+        raise
+    stop_pool(pool, kill=False)
+    return paths
 
 
 def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: bool, progress, pool) -> dict[str, Path]:
