@@ -194,7 +194,9 @@ def _band(mask, w):
 
 def test_claims_are_read_off_the_csv_curves(full):
     claims = pd.read_csv(full / "claims.csv").set_index("id")
-    assert list(claims.columns) == ["figure", "claim", "paper", "ours", "holds", "fitted"]
+    from exopin.paper.claims import COLUMNS
+
+    assert list(claims.columns) == list(COLUMNS[1:])
     assert claims.loc[claims.fitted].index.str.startswith("fig10-").all() and claims.fitted.sum() == 4
     fig10 = pd.read_csv(full / "fig10.csv")
     for joint in ("hip", "knee"):
@@ -267,7 +269,7 @@ def test_reports_name_every_figure_and_claim(full):
             assert name in page, name
     for row in claims.itertuples():
         for text in (row.claim, row.paper, row.ours):
-            assert str(text).replace("|", "/") in md, text
+            assert str(text).replace("|", "\\|") in md, text
             assert html.escape(str(text)) in page, text
     assert f"{int(claims.holds.sum())} of {len(claims)} claims hold" in md
     assert "http://" not in page and "https://" not in page
@@ -409,7 +411,11 @@ def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_p
 
     # 3. a temp file a killed process left behind is removed; the rerun completes everything
     (out / f"{TMP_PREFIX}stale.png").write_bytes(b"\x89PNG half")
-    reproduce(out, config=cfg, sensitivity=False, progress=False, workers=1)
+    from exopin.cli.reproduce import recorded_command
+
+    # the report records the command line (output folder as OUTDIR): the CLI's, as the reference's
+    reproduce(out, config=cfg, sensitivity=False, progress=False, workers=1,
+              command=recorded_command(["reproduce", "-o", str(out), *QUICK]))
     assert files(out) == reference
 
 

@@ -62,11 +62,76 @@ def number(unit: str = "", *, integer: bool = False):
     return parse
 
 
+def number_list(unit: str = ""):
+    """An argparse type: one comma-separated list ``1,4,8`` of :func:`number` values.
+
+    The one list syntax of every option that takes several values (used with
+    ``action="extend"``, a repeated option adds to the list).
+    """
+    one = number(unit)
+
+    def parse(text: str) -> list[float]:
+        items = text.split(",")
+        if any(not s.strip() for s in items):
+            raise argparse.ArgumentTypeError(f"a list is comma-separated numbers like 1,4,8, got {text!r}")
+        return [one(s) for s in items]
+
+    parse.__name__ = "list of numbers"
+    return parse
+
+
 class Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line on stderr, exit status 2."""
 
     def error(self, message: str):  # noqa: D401
         self.exit(2, f"{self.prog}: error: {message}\n")
+
+    def option_strings(self) -> list[str]:
+        """Every option string this parser accepts (``--omega-max``, ``-o``, ...)."""
+        return sorted({s for a in self._actions for s in a.option_strings})
+
+
+def nearest(word: str, candidates) -> str | None:
+    """The candidate closest to a mistyped ``word`` (difflib ratio >= 0.75), or None."""
+    import difflib
+
+    found = difflib.get_close_matches(word, list(candidates), n=1, cutoff=0.75)
+    return found[0] if found else None
+
+
+TABLE_SUFFIXES = (".csv", ".parquet", ".pq")
+"""Extensions of a table output (CSV; Parquet for .parquet/.pq)."""
+
+
+def output_path(path, accepted: tuple[str, ...], *, param: str = "output", stdout: bool = False):
+    """Check an output path before any work: ``-`` is standard output, else an accepted extension.
+
+    A path without an extension is written in the first accepted format.
+
+    Returns ``"-"``, None (no path given) or the checked :class:`~pathlib.Path`.
+
+    Raises:
+        OutputError: ``-`` where standard output carries something else, an
+            extension not in ``accepted`` (the message names the accepted ones),
+            or a path that cannot be written (:func:`exopin.io.check_output_path`).
+    """
+    from pathlib import Path
+
+    from exopin.exceptions import OutputError
+    from exopin.io import check_output_path
+
+    if path is None:
+        return None
+    if str(path) == "-":
+        if not stdout:
+            raise OutputError(f"{param}: standard output ('-') is not available for this output; give a file "
+                              f"ending in {', '.join(accepted)}")
+        return "-"
+    suffix = Path(path).suffix.lower()
+    if suffix and suffix not in accepted:  # no extension: the default format (the first accepted)
+        raise OutputError(f"{param}: {str(path)!r} has the unknown extension {suffix!r}; accepted: "
+                          f"{', '.join(accepted)}")
+    return check_output_path(path, param=param)
 
 
 class Common:
@@ -79,6 +144,7 @@ class Common:
     """
 
     number = staticmethod(number)
+    number_list = staticmethod(number_list)
 
     @staticmethod
     def add_design_options(p: argparse.ArgumentParser, *, urdf_positional: bool = False) -> None:
@@ -294,6 +360,9 @@ class Common:
                              getattr(args, "ankle_offset_deg", 0.0) or 0.0)
         return swing_for(leg.joint_names, swing, ankle if "ankle" in leg.joint_names else None)
 
+    TABLE_SUFFIXES = TABLE_SUFFIXES
+    output_path = staticmethod(output_path)
+
     @staticmethod
     def add_output(p: argparse.ArgumentParser, *, required: bool = False, help: str = "output file") -> None:
         """``-o/--output``."""
@@ -331,8 +400,11 @@ def build_parser(only: str | None = None, *, listing: bool = False) -> Parser:
     With ``listing`` (a command line that names no command: ``exopin --help``, a usage
     error), every command is listed with its help but none gets its options.
     """
+    from exopin import __version__
+
     parser = Parser(prog="exopin", description="Actuator design for gait-training exoskeletons "
                     "(Andrade & Bonato 2021, ExoRoboWalker).")
+    parser.add_argument("--version", action="version", version=f"exopin {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
     for name in COMMANDS:
@@ -359,6 +431,85 @@ def build_parser(only: str | None = None, *, listing: bool = False) -> Parser:
 def _command_of(argv: list[str]) -> str | None:
     """The command a command line names, if its first word is one."""
     return argv[0] if argv and argv[0] in COMMANDS else None
+
+
+def available_commands() -> list[str]:
+    """The commands of :data:`COMMANDS` whose module is present."""
+    out = []
+    for name in COMMANDS:
+        try:
+            importlib.import_module(f"{__name__}.{name}")
+        except ModuleNotFoundError as e:
+            if e.name == f"{__name__}.{name}":
+                continue
+            raise
+        out.append(name)
+    return out
+
+
+def command_list() -> str:
+    """Usage and every command with its one-line help (what bare ``exopin`` prints)."""
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    helps = {a.dest: (a.help or "") for a in sub._choices_actions}
+    width = max(len(n) for n in sub.choices)
+    lines = ["usage: exopin [--version] COMMAND [options]  (exopin COMMAND -h for a command's options)", "",
+             "commands:"]
+    lines += [f"  {n.ljust(width)}  {helps.get(n, '')}".rstrip() for n in sub.choices]
+    return "\n".join(lines) + "\n"
+
+
+def _first_unknown_option(parser: Parser, words: list[str]) -> str | None:
+    """The first ``--word`` of a command line that no option of its command takes (nor abbreviates)."""
+    if not words or words[0] not in COMMANDS:
+        return None
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    cmd = sub.choices.get(words[0])
+    if cmd is None:
+        return None
+    opts = cmd.option_strings()
+    for w in words[1:]:
+        if w == "--":
+            break
+        if w.startswith("--") and len(w) > 2:
+            opt = w.split("=", 1)[0]
+            if opt not in opts and not any(o.startswith(opt) for o in opts):
+                return w
+    return None
+
+
+def short_usage(cmd: argparse.ArgumentParser) -> str:
+    """A command's usage on one short line: required options and positionals, ``[options]`` for the rest."""
+    words = [cmd.prog]
+    for a in cmd._actions:
+        if a.option_strings and a.required:
+            words.append(f"{a.option_strings[0]} {a.metavar or a.dest.upper()}")
+    words.append("[options]")
+    for a in cmd._actions:
+        if not a.option_strings and not isinstance(a, argparse._SubParsersAction):
+            m = a.metavar or a.dest
+            words.append({"?": f"[{m}]", "*": f"[{m} ...]", "+": f"{m} [{m} ...]"}.get(a.nargs, m))
+    return "usage: " + " ".join(words)
+
+
+def _unknown_arguments(parser: Parser, args: argparse.Namespace, extras: list[str]) -> int:
+    """Report arguments no option took, on one line: name the command, suggest the nearest option,
+    and show its usage."""
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    cmd = sub.choices[args.command]
+    word = extras[0]
+    if word.startswith("-") and len(word) > 1:
+        opt = word.split("=", 1)[0]
+        guess = nearest(opt, cmd.option_strings())
+        hint = f" (did you mean {guess}?)" if guess else ""
+        msg = f"exopin {args.command}: unknown option {opt}{hint}"
+    else:
+        hint = ""
+        if _NUMBER.match(word):
+            hint = " (several values are one comma-separated list, e.g. --omega 1,4,8)"
+        msg = f"exopin {args.command}: unexpected argument {word!r}{hint}"
+    sys.stderr.write(f"{msg}; {short_usage(cmd)} (exopin {args.command} -h lists the options)\n")
+    return 2
 
 
 _SHOWN: set[str] = set()
@@ -406,12 +557,27 @@ def main(argv: list[str] | None = None) -> int:
     warnings.showwarning = _one_line_warning
     warnings.simplefilter("always", ExopinWarning)
     words = sys.argv[1:] if argv is None else list(argv)
+    if not words:
+        sys.stdout.write(command_list())
+        return 0
+    if not words[0].startswith("-") and words[0] not in COMMANDS:
+        guess = nearest(words[0], available_commands())
+        hint = f" (did you mean {guess}?)" if guess else ""
+        sys.stderr.write(f"exopin: error: argument COMMAND: invalid choice: {words[0]!r}{hint}; commands: "
+                         f"{', '.join(available_commands())}\n")
+        return 2
     only = _command_of(words)
     parser = build_parser(only=only, listing=only is None)
+    typo = _first_unknown_option(parser, words)
+    if typo is not None:  # before argparse's own checks (a missing -o would hide the typo)
+        return _unknown_arguments(parser, argparse.Namespace(command=words[0]), [typo])
     try:
-        args = parser.parse_args(words)
+        args, extras = parser.parse_known_args(words)
     except SystemExit as e:
         return int(e.code or 0)
+    if extras:
+        return _unknown_arguments(parser, args, extras)
+    args.argv = list(words)
     previous = _catch_sigterm()
     try:
         return int(args._run(args) or 0)

@@ -18,12 +18,40 @@ def add_parser(sub, common):
     p.add_argument("--engine", choices=("regressor", "reference", "parallel"), default="regressor", help="dynamics engine")
     p.add_argument("--no-sensitivity", action="store_true", help="skip the mass and phase sensitivity tables")
     p.add_argument("--freeswing", action="store_true",
-                   help="add the free-swing section: simulated natural frequencies (~15 s)")
+                   help="add the free-swing section: 25 small-amplitude simulations of the unpowered leg "
+                        "against the Figs. 5 and 7 trends (1-3 s more: one vectorised integrator, in a worker)")
     p.add_argument("--jobs", type=common.number(integer=True), default=None, metavar="N",
                    help="processes rendering figures and computing the free swing alongside "
                         "(default: the CPUs; 1: all in one process; same files either way)")
     common.add_quiet(p)
+    p.add_argument("-v", "--verbose", action="store_true",
+                   help="without a terminal, print one line per stage to stderr")
     return p
+
+
+def recorded_command(words: list[str]) -> str:
+    """The command line for the report's provenance, the output folder written OUTDIR.
+
+    The report lives in that folder, so its path adds nothing, and the same study
+    written to two folders gives two byte-identical reports.
+    """
+    import shlex
+
+    out, skip = [], False
+    for w in words:
+        if skip:
+            out.append("OUTDIR")
+            skip = False
+        elif w in ("-o", "--output"):
+            out.append(w)
+            skip = True
+        elif w.startswith("--output="):
+            out.append("--output=OUTDIR")
+        elif w.startswith("-o") and len(w) > 2:
+            out.append("-oOUTDIR")
+        else:
+            out.append(w)
+    return shlex.join(["exopin", *out])
 
 
 def run(args) -> int:
@@ -40,6 +68,8 @@ def run(args) -> int:
                       derivative=args.derivative, torque_metric=f"torque_{args.torque_stat}",
                       power_metric=f"power_{args.power_stat}", engine=args.engine)
     paths = reproduce(args.output, config=cfg, sensitivity=not args.no_sensitivity, freeswing=args.freeswing,
-                      progress=False if args.quiet else None, workers=args.jobs)
+                      progress=False if args.quiet else None, verbose=args.verbose and not args.quiet,
+                      command=recorded_command(getattr(args, "argv", ["reproduce", "-o", args.output])),
+                      workers=args.jobs)
     print(f"wrote {len(paths)} files to {args.output} (open {paths['report.html']})")
     return 0

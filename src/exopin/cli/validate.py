@@ -22,9 +22,8 @@ def add_parser(sub, common):
                    help="engines to compare with Pinocchio (mujoco)")
     p.add_argument("--no-freeswing", action="store_true",
                    help="skip the free-swing comparison in MuJoCo")
-    p.add_argument("--omega", type=common.number("rad/s"), action="append", metavar="W",
-                   help="swing frequency [rad/s]; repeat for several "
-                        "(default 0.5 1 2 3.5 5 7.5 10)")
+    p.add_argument("--omega", type=common.number_list("rad/s"), action="extend", metavar="W1,W2,...",
+                   help="swing frequencies [rad/s], a comma-separated list (default 0.5,1,2,3.5,5,7.5,10)")
     p.add_argument("--samples", type=common.number(integer=True), default=256,
                    help="samples per period n (256)")
     p.add_argument("--no-reference", action="store_true",
@@ -50,11 +49,10 @@ def run(args) -> int:
     from exopin.crosscheck.engines import check_engine, validate_engines
     from exopin.dynamics.trajectory import check_omega, check_samples
     from exopin.exceptions import ValidationError
-    from exopin.io import atomic_write, check_output_path, write_table
+    from exopin.io import atomic_write, write_table
 
-    for path in (args.output, args.report):
-        if path is not None:
-            check_output_path(path)
+    Common.output_path(args.output, Common.TABLE_SUFFIXES)
+    Common.output_path(args.report, (".md", ".txt"), param="report")
     if not (math.isfinite(args.tol) and 0 < args.tol <= 1):
         raise ValidationError(f"tol: must be a finite number in (0, 1], got {args.tol!r}")
     omegas = tuple(check_omega(w, param="omega") for w in args.omega) if args.omega else DEFAULT_OMEGAS

@@ -81,7 +81,8 @@ def _same(table, a: str, b: str) -> bool:
 def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
                              factors=(0.5, 0.7071, 1.0, 1.4142, 2.0),
                              release_deg: float = 1.0, duration: float = 10.0,
-                             transparency: bool = True, integrator: str = "batch") -> ReportSection:
+                             transparency: bool = True, progress: bool | None = False,
+                             verbose: bool = False, integrator: str = "batch") -> ReportSection:
     """The free-swing section of ``exopin reproduce``: simulated natural frequencies against
     the trends of the paper's Figs. 5 and 7.
 
@@ -99,9 +100,14 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
     ``integrator`` (one of :data:`~exopin.analysis.modes.INTEGRATORS`) integrates the swings;
     the section names it.
 
+    ``progress`` / ``verbose``: the simulations' own progress (:class:`exopin.progress.Stages`:
+    one stage per variable and factor; the whole takes 15-30 s).
+
     Returns:
         a :class:`ReportSection`.
     """
+    from exopin.progress import Stages
+
     import pandas as pd
 
     nf, ideal = base.without_friction(), base.ideal()
@@ -119,7 +125,10 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
         for r in factors:
             cases[f"{var} R={r:g}"] = make(r)
             keys[f"{var} R={r:g}"] = (var, float(r))
-    rows = _trend_rows(cases, release_deg, duration, integrator)
+    # one batch of every case's swings (a single stage: the integrator steps them together)
+    with Stages(1, "free swing", progress=progress, verbose=verbose, unit="batch") as stages:
+        rows = _trend_rows(cases, release_deg, duration, integrator)
+        stages.update(f"{len(cases)} cases")
     for row in rows:
         row["variable"], row["R"] = keys[row["case"]]
     table = pd.DataFrame(rows)

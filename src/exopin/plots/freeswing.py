@@ -149,7 +149,7 @@ def plot_frequency_trends(table: pd.DataFrame) -> matplotlib.figure.Figure:
         ax.set_xscale("log", base=2)
         ax.set_xlabel("factor R of the variable")
         ax.set_ylabel(f"mode {i + 1} damped natural frequency [rad/s]")
-        ax.set_title(f"({'ab'[i]}) free swing, mode {i + 1} (markers: simulated; lines: linearised)")
+        ax.set_title(f"({'ab'[i]}) mode {i + 1}: markers simulated, lines linearised", fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     return fig
