@@ -479,7 +479,17 @@ def test_markdown_sections_become_html_tables():
 def test_same_files_whatever_the_number_of_workers(quick, exopin_exe, tmp_path):
     """Figures rendered in worker processes (the default) or all in one process: the same bytes."""
     cli_reproduce(exopin_exe, tmp_path / "one", "--jobs", "1")
-    assert files(tmp_path / "one") == files(quick[0])
+    one, default = files(tmp_path / "one"), files(quick[0])
+    assert one.keys() == default.keys()
+
+    def unrecorded(data: bytes) -> list[bytes]:  # the report records the command line, --jobs 1 too
+        return [ln for ln in data.splitlines() if b"--jobs" not in ln and b"reproduce -o" not in ln]
+
+    for name in one:
+        if name in ("report.md", "report.html"):
+            assert unrecorded(one[name]) == unrecorded(default[name]), name
+        else:
+            assert one[name] == default[name], name
 
 
 @pytest.mark.slow
