@@ -124,6 +124,8 @@ COMMANDS: dict[str, Command] = {
                        name=None),
     "explore": Command(base=("--lengths", "0.42", "--samples", "64"), number="--samples",
                        output=("file", "explorer.html"), required=(("-o",),), name=None),
+    "gait": Command(base=("--subject-stature", "1.15", "--subject-mass", "21", "--samples", "32", "-q"),
+                    number="--stride-time", urdf="positional", output=("dir", "gait_out"), required=(("-o",),)),
 }
 """Every command the parser registers needs an entry (``test_every_command_has_an_entry``)."""
 

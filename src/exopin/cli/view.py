@@ -22,6 +22,12 @@ def add_parser(sub, common):
     p.add_argument("--label", metavar="TEXT", action="append", default=[],
                    help="label of each design in order (default: the design names); repeat per design")
     common.add_swing_options(p)
+    gg = p.add_argument_group("gait (instead of the swing: a child's stride, Schwartz 2008)")
+    gg.add_argument("--gait", metavar="SPEED", help="play the normative stride of a speed class (very_slow ... "
+                                                    "very_fast) or a speed in m/s; needs --subject-stature")
+    if "--subject-stature" not in p._option_string_actions:
+        gg.add_argument("--subject-stature", type=common.number("m"), help="child's stature [m] (Hof scaling)")
+    gg.add_argument("--stride-time", type=common.number("s"), help="stride period [s] (instead of Hof scaling)")
     g = p.add_argument_group("display")
     g.add_argument("--torque", choices=("total", "ideal"), default="total",
                    help="torque that colours the actuators: eq. 3 (total) or the ideal reference")
@@ -66,6 +72,25 @@ def _check_options(args) -> None:
 def _samples(args, leg=None):
     from exopin.cli import Common
 
+    if getattr(args, "gait", None):
+        from exopin.exceptions import TrajectoryError
+        from exopin.gait.study import parse_speeds
+        from exopin.gait.trajectory import normative_trajectory
+
+        if args.omega is not None or args.trajectory:
+            raise TrajectoryError("gait: give either --gait or --omega / --trajectory, not both")
+        (speed,) = parse_speeds(args.gait)[:1]
+        names = tuple(leg.joint_names) if leg is not None else ()
+        joints = ("hip", "knee", "ankle") if ("ankle" in names or (leg is not None and leg.nv == 3)) else ("hip", "knee")
+        traj = normative_trajectory(speed, joints=joints, stature=getattr(args, "subject_stature", None),
+                                    stride_time=args.stride_time)
+        s = traj.sample(n=args.samples, derivative=args.derivative)
+        if leg is not None and set(leg.joint_names) <= set(joints) and len(leg.joint_names) == leg.nv:
+            from exopin.dynamics.trajectory import Samples
+
+            idx = [joints.index(n) for n in leg.joint_names]  # the leg's joints, by name
+            s = Samples(s.omega, s.t, s.q[:, idx], s.qd[:, idx], s.qdd[:, idx])
+        return s
     return Common.samples_from_args(args, leg)
 
 
