@@ -4,14 +4,15 @@ from __future__ import annotations
 
 
 def add_parser(sub, common):
-    from exopin.gait.study import DEFAULT_GAIT_SAMPLES
-
     p = sub.add_parser(
         "gait", help="torques along a child's gait cycle (normative data at five speeds, or a recording)",
         description="Interaction (exoskeleton alone), in-air (exoskeleton + passive leg) and approximate walking "
                     "(exoskeleton + assist x normative moment x body mass) torques, power and work per stride "
                     "along the gait cycle of Schwartz 2008's children (or a recorded CSV / C3D); writes "
                     "OUTDIR/gait.csv, summary.csv, figures and report.md / report.html.")
+    # what the options need, imported only once the command is being built in full
+    from exopin.gait.study import DEFAULT_GAIT_SAMPLES
+
     common.add_design_options(p, urdf_positional=True)
     g = p.add_argument_group("gait")
     g.add_argument("--speed", default="free",
