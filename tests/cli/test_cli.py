@@ -322,3 +322,22 @@ def test_sweep_to_stdout(capsys):
     df = pd.read_csv(io.StringIO(capsys.readouterr().out))
     assert list(df.columns) == SWEEP_COLUMNS and len(df) == 6
     assert math.isclose(df["omega"].iloc[-1], 10.0)
+
+
+def test_help_and_usage_errors_import_no_heavy_module():
+    """``exopin --help`` and a usage error list the commands without numpy, pandas, scipy,
+    matplotlib or Pinocchio (start-up under 0.3 s; issue 19), in a fresh interpreter."""
+    import subprocess
+    import sys
+
+    code = ("import contextlib, io, sys\n"
+            "from exopin.cli import main\n"
+            "for argv in (['--help'], ['no-such-command'], []):\n"
+            "    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):\n"
+            "        try:\n"
+            "            main(argv)\n"
+            "        except SystemExit:\n"
+            "            pass\n"
+            "print(' '.join(m for m in ('numpy', 'pandas', 'scipy', 'matplotlib', 'pinocchio') if m in sys.modules))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert r.stdout.strip() == "", f"imported at start-up: {r.stdout.strip()}"
