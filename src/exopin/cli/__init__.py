@@ -449,7 +449,7 @@ def available_commands() -> list[str]:
 
 def command_list() -> str:
     """Usage and every command with its one-line help (what bare ``exopin`` prints)."""
-    parser = build_parser()
+    parser = build_parser(listing=True)  # the help lines only: no command's options
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     helps = {a.dest: (a.help or "") for a in sub._choices_actions}
     width = max(len(n) for n in sub.choices)
