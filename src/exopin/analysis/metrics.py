@@ -105,7 +105,11 @@ def linearised_matrices(leg: LegModel, *, armature: bool = True, q0=None) -> tup
     """Mass matrix ``M(q0)`` (with or without Je) and stiffness ``K = dG/dq`` at ``q0`` (default hanging).
 
     :func:`exopin.dynamics.linear.linearise` without the damping (``K`` symmetrised there)."""
+    from exopin.checks import check_type
     from exopin.dynamics.linear import linearise
+    from exopin.leg.model import LegModel
+
+    check_type(leg, LegModel, param="leg", what="a LegModel (exopin.load_model(...))")
 
     M, K, _ = linearise(leg, q0)
     if not armature:

@@ -43,6 +43,9 @@ def add_parser(sub, common):
                    help="a time step above this times the median starts a new recording (1.5)")
     p.add_argument("--deadband", type=common.number("rad/s"), default=0.0,
                    help="leave out samples of a joint with |qd| below this [rad/s] (0)")
+    common.add_range_check(p)
+    p.add_argument("--max-rows", type=common.number(integer=True), default=None, metavar="N",
+                   help="refuse logs of more than N rows (2000000)")
     p.add_argument("--fix", type=_fix, action="append", metavar="NAME=VALUE",
                    help="hold a parameter at a value instead of fitting it (repeatable), e.g. Je_knee=0.74")
     return p
@@ -53,13 +56,14 @@ def run(args) -> int:
     from exopin.exceptions import IdentificationError
     from exopin.actuators.identify import identify
     from exopin.cli import Common
-    from exopin.io import write_table
+    from exopin.io import plan_outputs, write_table
     from exopin.leg.model import load_model
 
     for path, what in ((args.output, "output"), (args.table, "table")):
         if path is not None:
             Common.output_path(path, (".urdf", ".xml") if what == "output" else Common.TABLE_SUFFIXES,
                                param=what)
+    plan_outputs({"output": args.output, "table": args.table}, inputs={"LOG": args.log, "base": args.base})
     if args.base is not None:
         if args.thigh is not None or args.shank is not None:
             raise IdentificationError("base: give either --base or --thigh/--shank, not both")
@@ -71,7 +75,7 @@ def run(args) -> int:
         base = EXOROBOWALKER.with_lengths(thigh=args.thigh, shank=args.shank)
     fixed = dict(args.fix or [])
     result = identify(args.log, base, fixed=fixed, deadband=args.deadband, derivative=args.derivative,
-                      gap_factor=args.gap_factor, name=args.name)
+                      gap_factor=args.gap_factor, name=args.name, max_rows=args.max_rows)
     print(result.report(), end="")
     if args.table is not None:
         write_table(result.table(), args.table)

@@ -17,13 +17,14 @@ def add_parser(sub, common):
 def run(args) -> int:
     import sys
 
-    from exopin.io import table_bytes, write_table
+    from exopin.io import plan_outputs, table_bytes, write_table
     from exopin.analysis.sweep import swing_frame
 
     from exopin.cli import Common
 
     if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
         args.output = None
+    plan_outputs({"output": args.output}, inputs={"URDF": args.urdf, "trajectory": args.trajectory})
     leg = Common.leg_from_args(args)
     samples = Common.samples_from_args(args, leg)
     if samples.q.shape[1] == 2:

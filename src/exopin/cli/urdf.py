@@ -18,10 +18,12 @@ def add_parser(sub, common):
 
 def run(args) -> int:
     from exopin.cli import Common
+    from exopin.io import plan_outputs
     from exopin.leg.urdf import render_urdf, write_urdf
 
     if Common.output_path(args.output, URDF_SUFFIXES, stdout=True) == "-":
         args.output = None
+    plan_outputs({"output": args.output})
     design = common_design(args)
     if args.output is not None:
         write_urdf(design, args.output, mujoco=not args.no_mujoco)
