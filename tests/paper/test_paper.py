@@ -386,8 +386,9 @@ def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_p
     monkeypatch.setattr(mod, "figure_bytes", figure_bytes)
     monkeypatch.setattr(plot, "figure_bytes", figure_bytes)
     with pytest.raises(KeyboardInterrupt):
-        reproduce(out, config=cfg, sensitivity=False, progress=False)
-    assert sorted(files(out)) == ["fig4.png"]
+        reproduce(out, config=cfg, sensitivity=False, progress=False, workers=1)
+    # a figure's PNG and SVG are both rendered before either is written (plot.render)
+    assert sorted(files(out)) == []
     _assert_complete(out, reference)
 
     # 2. interrupted inside a write: the fifth fsync (fig5.png, after fig4's PNG, SVG, CSV and manifest)
@@ -403,7 +404,7 @@ def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_p
 
     monkeypatch.setattr(os, "fsync", fsync)
     with pytest.raises(KeyboardInterrupt):
-        reproduce(out, config=cfg, sensitivity=False, progress=False)
+        reproduce(out, config=cfg, sensitivity=False, progress=False, workers=1)
     monkeypatch.setattr(os, "fsync", real_fsync)
     assert sorted(files(out)) == [".exopin-manifest.json", "fig4.csv", "fig4.png", "fig4.svg"]
     _assert_complete(out, reference)
@@ -413,7 +414,7 @@ def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_p
     from exopin.cli.reproduce import recorded_command
 
     # the report records the command line (output folder as OUTDIR): the CLI's, as the reference's
-    reproduce(out, config=cfg, sensitivity=False, progress=False,
+    reproduce(out, config=cfg, sensitivity=False, progress=False, workers=1,
               command=recorded_command(["reproduce", "-o", str(out), *QUICK]))
     assert files(out) == reference
 
@@ -470,3 +471,40 @@ def test_markdown_sections_become_html_tables():
     assert "<table><tr><th>a</th><th>b</th></tr><tr><td>1</td><td>x&lt;y</td></tr></table>" in page
     assert "<p>after</p>" in page and "|---|" not in page
     assert "<ul><li>one cont.</li><li>two</li></ul>" in page
+
+
+# -- (f) the process pool ------------------------------------------------------------------------
+
+@pytest.mark.slow
+def test_same_files_whatever_the_number_of_workers(quick, exopin_exe, tmp_path):
+    """Figures rendered in worker processes (the default) or all in one process: the same bytes."""
+    cli_reproduce(exopin_exe, tmp_path / "one", "--jobs", "1")
+    one, default = files(tmp_path / "one"), files(quick[0])
+    assert one.keys() == default.keys()
+
+    def unrecorded(data: bytes) -> list[bytes]:  # the report records the command line, --jobs 1 too
+        return [ln for ln in data.splitlines() if b"--jobs" not in ln and b"reproduce -o" not in ln]
+
+    for name in one:
+        if name in ("report.md", "report.html"):
+            assert unrecorded(one[name]) == unrecorded(default[name]), name
+        else:
+            assert one[name] == default[name], name
+
+
+@pytest.mark.slow
+def test_freeswing_section_in_a_worker_equals_in_process(tmp_path):
+    cfg = quick_config()
+    a, b = tmp_path / "pool", tmp_path / "here"
+    reproduce(a, config=cfg, sensitivity=False, freeswing=True, progress=False, workers=2)
+    reproduce(b, config=cfg, sensitivity=False, freeswing=True, progress=False, workers=1)
+    fa, fb = files(a), files(b)
+    assert fa == fb and "freeswing_trends.csv" in fa and "freeswing.png" in fa
+    assert b"vectorised DOP853" in fa["report.md"]
+
+
+def test_jobs_is_checked(tmp_path):
+    from exopin.exceptions import ParameterError
+
+    with pytest.raises(ParameterError, match="jobs"):
+        reproduce(tmp_path / "x", config=quick_config(), sensitivity=False, progress=False, workers=0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from functools import partial
@@ -65,12 +66,14 @@ def _extrema(t, x, moving, min_gap):
     sgn = np.sign(xd)
     idx = np.nonzero((sgn[:-1] * sgn[1:] < 0) & moving[:-1] & moving[1:])[0]
     tc = t[idx] - xd[idx] * (t[idx + 1] - t[idx]) / (xd[idx + 1] - xd[idx])
-    # the value at the crossing: the parabola through three samples around it
-    ec = np.empty(len(idx))
-    for m, i in enumerate(idx):
-        i0 = min(max(i - 1, 0), len(t) - 3)
-        c = np.polyfit(t[i0:i0 + 3] - t[i], x[i0:i0 + 3], 2)
-        ec[m] = np.polyval(c, tc[m] - t[i])
+    # the value at the crossing: the parabola through three samples around it (Lagrange form)
+    i0 = np.clip(idx - 1, 0, len(t) - 3)
+    t0, t1, t2 = t[i0], t[i0 + 1], t[i0 + 2]
+    x0, x1, x2 = x[i0], x[i0 + 1], x[i0 + 2]
+    u = tc
+    ec = (x0 * (u - t1) * (u - t2) / ((t0 - t1) * (t0 - t2))
+          + x1 * (u - t0) * (u - t2) / ((t1 - t0) * (t1 - t2))
+          + x2 * (u - t0) * (u - t1) / ((t2 - t0) * (t2 - t1)))
     keep_t, keep_e = [], []
     i = 0
     while i < len(tc):  # drop pairs of crossings closer than min_gap (wiggles)
@@ -115,7 +118,8 @@ def measure_modes(swing: FreeSwing, leg: LegModel | LegDesign | str | None = Non
         if not modes.oscillatory[i]:
             out.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, 0, 0.0, math.nan))
             continue
-        z = x @ modes.left[i]
+        u = modes.left[i]
+        z = x @ np.real(u) + 1j * (x @ np.imag(u))  # real x: two real products (no complex cast)
         xr = np.real(z) if np.abs(np.real(z)).max() >= np.abs(np.imag(z)).max() * 1e-3 else np.imag(z)
         w_ref = modes.omega_d[i]
         min_gap = 0.3 * math.pi / w_ref if w_ref > 0 else 0.0
@@ -127,10 +131,14 @@ def measure_modes(swing: FreeSwing, leg: LegModel | LegDesign | str | None = Non
         # keep the regular run of extrema: stop where a half-period departs by more than
         # MAX_SPACING_CHANGE from the median of those before (the mode has decayed into
         # the other mode's nonlinear leakage)
-        d = np.diff(tk)
+        d = np.diff(tk).tolist()
         stop = len(tk)
+        before: list[float] = []  # d[:k], sorted: its median in O(1) per step
         for k in range(1, len(d)):
-            if abs(d[k] / np.median(d[:k]) - 1.0) > MAX_SPACING_CHANGE:
+            bisect.insort(before, d[k - 1])
+            h = len(before) // 2
+            med = before[h] if len(before) % 2 else 0.5 * (before[h - 1] + before[h])
+            if abs(d[k] / med - 1.0) > MAX_SPACING_CHANGE:
                 stop = k + 1
                 break
         tk, ek, a = tk[:stop], ek[:stop], a[:stop]
@@ -151,9 +159,15 @@ def measure_modes(swing: FreeSwing, leg: LegModel | LegDesign | str | None = Non
     return out
 
 
+INTEGRATORS = ("batch", "reference")
+"""``batch``: every swing of a table in one vectorised integrator
+(:mod:`exopin.dynamics.forward_batch`); ``reference``: one ``solve_ivp`` per swing
+(:func:`exopin.dynamics.forward.simulate`). They agree to 1e-8 rad (tests)."""
+
+
 def mode_table(leg: LegModel | LegDesign | str | None = None, *, release_deg: float = 1.0,
                release: str = "modes", duration: float = 10.0, coulomb: bool = False,
-               label: str | None = None, **kw) -> pd.DataFrame:
+               label: str | None = None, integrator: str = "batch", **kw) -> pd.DataFrame:
     """Simulated against linearised modes for one leg, one row per mode.
 
     Columns: ``design, mode, omega_n`` (undamped, with Je), ``omega_d_lin, zeta_lin,
@@ -166,52 +180,75 @@ def mode_table(leg: LegModel | LegDesign | str | None = None, *, release_deg: fl
     is not buried under the other one; any other :data:`RELEASES` value measures both
     modes in one run. By default a small release (1 deg) without Coulomb friction,
     where the linearised model applies (Coulomb friction stops a small swing at once).
+    ``integrator`` is one of :data:`INTEGRATORS`.
     """
+    leg = as_leg(leg)
+    return mode_tables({label or leg.name: leg}, release_deg=release_deg, release=release,
+                       duration=duration, coulomb=coulomb, integrator=integrator, **kw)
+
+
+def mode_tables(designs: dict[str, LegModel | LegDesign | str], *, release_deg: float = 1.0,
+                release: str = "modes", duration: float = 10.0, coulomb: bool = False,
+                integrator: str = "batch", **kw) -> pd.DataFrame:
+    """:func:`mode_table` of several designs (label -> design), every swing simulated together
+    with ``integrator="batch"``; the rows in the order of ``designs``."""
     import pandas as pd
 
-    leg = as_leg(leg)
-    lin = linear_modes(leg, damping=kw.get("viscous", True))
-    nmodes = len(lin.omega_n)
-    if release == "modes":
-        meas = []
-        for i in range(nmodes):
-            if not lin.oscillatory[i]:
-                meas.append(ModeMeasurement(i + 1, math.nan, math.nan, math.nan, 0, 0.0, math.nan))
-                continue
-            sw = free_swing(leg, release_deg, release=f"mode{i + 1}", duration=duration,
-                            coulomb=coulomb, **kw)
-            meas.append(measure_modes(sw, modes=lin)[i])
+    if integrator not in INTEGRATORS:
+        raise SimulationError(f"integrator: must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
+    from exopin.dynamics.regressor import kinematic_model
+
+    # a design's model without rendering its URDF (the template's, with its lengths and masses)
+    legs = {k: kinematic_model(d) if isinstance(d, LegDesign) else as_leg(d) for k, d in designs.items()}
+    lins = {k: linear_modes(leg, damping=kw.get("viscous", True)) for k, leg in legs.items()}
+    runs = []  # (label, mode index or None for both, release)
+    for k, leg in legs.items():
+        if release == "modes":
+            runs += [(k, i, f"mode{i + 1}") for i in range(len(lins[k].omega_n)) if lins[k].oscillatory[i]]
+        else:
+            runs.append((k, None, release))
+    if integrator == "batch":
+        from exopin.dynamics.forward_batch import free_swings
+
+        swings = free_swings([legs[k] for k, _, _ in runs], release_deg, [r for _, _, r in runs],
+                             duration=duration, coulomb=coulomb, **kw) if runs else []
     else:
-        sw = free_swing(leg, release_deg, release=release, duration=duration, coulomb=coulomb, **kw)
-        meas = measure_modes(sw, modes=lin)
+        swings = [free_swing(legs[k], release_deg, release=r, duration=duration, coulomb=coulomb, **kw)
+                  for k, _, r in runs]
+    measured: dict[str, dict[int, ModeMeasurement]] = {k: {} for k in legs}
+    for (k, i, _), sw in zip(runs, swings):
+        ms = measure_modes(sw, modes=lins[k])
+        for m in (ms if i is None else [ms[i]]):
+            measured[k][m.mode - 1] = m
     rows = []
-    for i, m in enumerate(meas):
-        wl = float(lin.omega_d[i])
-        dl = float(lin.decrement[i])
-        rows.append({
-            "design": label or leg.name, "mode": i + 1, "je_hip": float(leg.armature[0]),
-            "ratio": float(leg.ratio[0]),
-            "b_hip": float(leg.viscous[0]), "omega_n": float(lin.omega_n[i]),
-            "omega_d_lin": wl, "zeta_lin": float(lin.zeta[i]), "decrement_lin": dl,
-            "omega_d_sim": m.omega_d, "decrement_sim": m.decrement, "zeta_sim": m.zeta,
-            "extrema": m.extrema,
-            "freq_rel_err": (m.omega_d / wl - 1.0) if wl > 0 and math.isfinite(m.omega_d) else math.nan,
-            "decrement_rel_err": ((m.decrement / dl - 1.0) if dl > 0 and math.isfinite(m.decrement)
-                                  else math.nan),
-        })
+    for k, leg in legs.items():
+        lin = lins[k]
+        for i in range(len(lin.omega_n)):
+            m = measured[k].get(i, ModeMeasurement(i + 1, math.nan, math.nan, math.nan, 0, 0.0, math.nan))
+            wl = float(lin.omega_d[i])
+            dl = float(lin.decrement[i])
+            rows.append({
+                "design": k, "mode": i + 1, "je_hip": float(leg.armature[0]),
+                "ratio": float(leg.ratio[0]),
+                "b_hip": float(leg.viscous[0]), "omega_n": float(lin.omega_n[i]),
+                "omega_d_lin": wl, "zeta_lin": float(lin.zeta[i]), "decrement_lin": dl,
+                "omega_d_sim": m.omega_d, "decrement_sim": m.decrement, "zeta_sim": m.zeta,
+                "extrema": m.extrema,
+                "freq_rel_err": (m.omega_d / wl - 1.0) if wl > 0 and math.isfinite(m.omega_d) else math.nan,
+                "decrement_rel_err": ((m.decrement / dl - 1.0) if dl > 0 and math.isfinite(m.decrement)
+                                      else math.nan),
+            })
     return pd.DataFrame(rows)
 
 
 def compare_designs(designs: dict[str, LegDesign] | None = None, *, release_deg: float = 1.0,
-                    duration: float = 10.0, coulomb: bool = False, **kw) -> pd.DataFrame:
-    """:func:`mode_table` for several designs (default: Je x {0, 0.5, 1, 2} at N = 50, 100, 160)."""
-    import pandas as pd
-
+                    duration: float = 10.0, coulomb: bool = False, integrator: str = "batch",
+                    **kw) -> pd.DataFrame:
+    """:func:`mode_tables` for several designs (default: Je x {0, 0.5, 1, 2} at N = 50, 100, 160)."""
     if designs is None:
         designs = default_comparison_designs()
-    frames = [mode_table(d, release_deg=release_deg, duration=duration, coulomb=coulomb,
-                         label=k, **kw) for k, d in designs.items()]
-    return pd.concat(frames, ignore_index=True)
+    return mode_tables(designs, release_deg=release_deg, duration=duration, coulomb=coulomb,
+                       integrator=integrator, **kw)
 
 
 def default_comparison_designs(base: LegDesign = EXOROBOWALKER) -> dict[str, LegDesign]:

@@ -387,12 +387,31 @@ class Common:
         p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
 
 
-def build_parser(only: str | None = None) -> Parser:
+class _Listed(Exception):
+    """Raised by :class:`_ListOnly` once a command has named itself."""
+
+
+class _ListOnly:
+    """Stands for the subparsers while only the command list is wanted: records a command's
+    name, help and description, then stops its ``add_parser`` before its options (whose
+    choices may import numpy, pandas, ...)."""
+
+    def __init__(self, sub):
+        self.sub = sub
+
+    def add_parser(self, name, **kw):
+        self.sub.add_parser(name, help=kw.get("help"), description=kw.get("description"))
+        raise _Listed
+
+
+def build_parser(only: str | None = None, *, listing: bool = False) -> Parser:
     """The top-level parser with every available command.
 
     With ``only``, that command gets its full options and the others a bare entry,
     so a command does not pay for importing what the other commands' options need
     (the result of parsing a command line that starts with ``only`` is the same).
+    With ``listing`` (a command line that names no command: ``exopin --help``, a usage
+    error), every command is listed with its help but none gets its options.
     """
     from exopin import __version__
 
@@ -408,6 +427,12 @@ def build_parser(only: str | None = None) -> Parser:
             if e.name == f"{__name__}.{name}":
                 continue
             raise
+        if listing:
+            try:
+                mod.add_parser(_ListOnly(sub), Common)
+            except _Listed:
+                pass
+            continue
         if only is not None and name != only:
             sub.add_parser(name)
             continue
@@ -437,7 +462,7 @@ def available_commands() -> list[str]:
 
 def command_list() -> str:
     """Usage and every command with its one-line help (what bare ``exopin`` prints)."""
-    parser = build_parser()
+    parser = build_parser(listing=True)  # the help lines only: no command's options
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     helps = {a.dest: (a.help or "") for a in sub._choices_actions}
     width = max(len(n) for n in sub.choices)
@@ -605,7 +630,8 @@ def main(argv: list[str] | None = None) -> int:
         sys.stderr.write(f"exopin: error: argument COMMAND: invalid choice: {words[0]!r}{hint}; commands: "
                          f"{', '.join(available_commands())}\n")
         return 2
-    parser = build_parser(only=_command_of(words))
+    only = _command_of(words)
+    parser = build_parser(only=only, listing=only is None)
     typo = _first_unknown_option(parser, words)
     if typo is not None:  # before argparse's own checks (a missing -o would hide the typo)
         return _unknown_arguments(parser, argparse.Namespace(command=words[0]), [typo])

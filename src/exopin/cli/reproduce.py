@@ -24,7 +24,10 @@ def add_parser(sub, common):
     p.add_argument("--no-sensitivity", action="store_true", help="skip the mass and phase sensitivity tables")
     p.add_argument("--freeswing", action="store_true",
                    help="add the free-swing section: 25 small-amplitude simulations of the unpowered leg "
-                        "against the Figs. 5 and 7 trends (15-30 s more on a 2-core machine; its own progress bar)")
+                        "against the Figs. 5 and 7 trends (1-3 s more: one vectorised integrator, in a worker)")
+    p.add_argument("--jobs", type=common.number(integer=True), default=None, metavar="N",
+                   help="processes rendering figures and computing the free swing alongside "
+                        "(default: the CPUs; 1: all in one process; same files either way)")
     common.add_limits(p)
     common.add_quiet(p)
     p.add_argument("-v", "--verbose", action="store_true",
@@ -94,6 +97,7 @@ def run(args) -> int:
                       power_metric=f"power_{args.power_stat}", engine=args.engine)
     paths = reproduce(args.output, config=cfg, sensitivity=not args.no_sensitivity, freeswing=args.freeswing,
                       progress=False if args.quiet else None, verbose=args.verbose and not args.quiet,
-                      command=recorded_command(getattr(args, "argv", ["reproduce", "-o", args.output])))
+                      command=recorded_command(getattr(args, "argv", ["reproduce", "-o", args.output])),
+                      workers=args.jobs)
     print(f"wrote {len(paths)} files to {args.output} (open {paths['report.html']})")
     return 0

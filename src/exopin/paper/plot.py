@@ -6,6 +6,9 @@ cases' legend sits below the panels, where it covers no curve.
 
 from __future__ import annotations
 
+import os
+import sys
+
 import numpy as np
 from matplotlib.figure import Figure
 
@@ -28,6 +31,17 @@ reference itself (0 dB at every frequency), so its "frequency of minimum" is not
 LENGTH_VARIABLES = ("l_Thigh", "l_Shank", "l_Thigh and l_Shank")
 
 
+def _agg_figure(**kwargs) -> Figure:
+    """A figure outside pyplot (:func:`exopin.plots.style.new_figure`) on its own Agg canvas:
+    its layout pass and its PNG share one renderer (and its text-metrics cache) instead of a
+    throw-away draw to find a renderer; the bytes are the same."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = style.new_figure(**kwargs)
+    FigureCanvasAgg(fig)
+    return fig
+
+
 def draw(data: FigureData, config: StudyConfig) -> Figure:
     """Draw a figure in the paper's panel layout."""
     spec: FigureSpec = data.spec
@@ -36,7 +50,7 @@ def draw(data: FigureData, config: StudyConfig) -> Figure:
             return _draw_minfreq(data)
         rows = len(spec.panels) // 2
         # a Figure outside pyplot: no backend is chosen or switched (a notebook keeps its own)
-        fig = style.new_figure(figsize=(10, 3.3 * rows + 0.6))
+        fig = _agg_figure(figsize=(10, 3.3 * rows + 0.6))
         axes = fig.subplots(rows, 2, squeeze=False)
         w = data.result.omegas
         for ax, panel in zip(axes.flat, spec.panels):
@@ -66,7 +80,7 @@ def draw(data: FigureData, config: StudyConfig) -> Figure:
 
 def _draw_minfreq(data: FigureData) -> Figure:
     spec = data.spec
-    fig = style.new_figure(figsize=(10, 4.0))
+    fig = _agg_figure(figsize=(10, 4.0))
     axes = fig.subplots(1, 2)
     r = np.asarray(spec.factors)
     near_reference = np.abs(r - 1.0) <= FIG7_REFERENCE_BAND
@@ -87,6 +101,73 @@ def _draw_minfreq(data: FigureData) -> Figure:
         ax.legend(fontsize=7.5)
     fig.tight_layout()
     return fig
+
+
+def render(data: FigureData, config: StudyConfig) -> tuple[bytes, bytes]:
+    """Draw a figure once and render it to ``(png, svg)`` bytes (what a worker of
+    :func:`render_pool` returns; the same bytes in any process)."""
+    fig = draw(data, config)
+    return figure_bytes(fig, "png"), figure_bytes(fig, "svg")
+
+
+def pool_size(workers: int | None = None) -> int:
+    """Worker processes for rendering: ``workers``, or the CPUs this process may use."""
+    if workers is not None:
+        from exopin.checks import check_number
+
+        return int(check_number(workers, param="jobs", unit="processes", low=1, high=256, low_open=False))
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def render_pool(workers: int | None = None):
+    """A process pool for :func:`render` and other jobs of ``reproduce`` (None with one worker:
+    work runs in this process). Forked where the platform allows, so workers start with this
+    process's imports."""
+    n = pool_size(workers)
+    if n < 2:
+        return None
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    method = "fork" if "fork" in mp.get_all_start_methods() else None
+    return ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context(method),
+                               initializer=_worker_start, initargs=(os.getpid(),))
+
+
+def _worker_start(parent: int) -> None:
+    """A worker leaves signals to the main process (which stops the workers itself: Ctrl-C
+    and SIGTERM reach the main process, which kills them) and dies with it (SIGKILL of the
+    main process leaves no orphan holding its pipes)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the main process died before the line above
+        os._exit(1)
+
+
+def stop_pool(pool, *, kill: bool) -> None:
+    """Shut a :func:`render_pool` down: wait for idle workers, or (``kill``: the run was
+    interrupted) kill them and drop the queued work."""
+    if pool is None:
+        return
+    if kill:
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            try:
+                proc.kill()
+            except (OSError, AttributeError):
+                pass
+    pool.shutdown(wait=not kill, cancel_futures=True)
 
 
 def figure_bytes(fig: Figure, fmt: str) -> bytes:
