@@ -21,6 +21,7 @@ import numpy as np
 from exopin.analysis.metrics import METRICS
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES
 from exopin.explorer.basis import DEFAULT_PARAMS, LENGTHS, ExplorerBasis, explorer_basis, law_record
+from exopin.explorer.gaitbasis import GAIT_DEFAULT_PARAMS, GAIT_JOINTS, GAIT_KINDS, GaitBasis, gait_basis
 from exopin.leg.design import MAX_INERTIA, MAX_MASS, MAX_RATIO
 from exopin.analysis.sweep import DEFAULT_OMEGA
 
@@ -46,6 +47,16 @@ CONTROLS = {
 }
 """The page's sliders: ranges of the paper's study (ratios 30...200 as eq. 2's fit)."""
 
+GAIT_CONTROLS = {k: dict(CONTROLS[k]) for k in ("m_knee", "m_ankle", "ratio_hip", "ratio_knee")}
+GAIT_CONTROLS["ratio_ankle"] = {"name": "ratio_ankle", "label": "ankle gear ratio N<sub>3</sub>", "unit": "",
+                                "min": 30.0, "max": 200.0, "step": 1.0}
+GAIT_CONTROLS["m_knee"]["label"] = "knee housing mass m<sub>1</sub>"
+GAIT_CONTROLS["m_ankle"]["label"] = "ankle housing mass m<sub>2</sub>"
+for _r, _k in (("hip", "e1"), ("knee", "e2"), ("ankle", "e3")):
+    GAIT_CONTROLS[f"je_{_r}"] = {"name": f"je_{_r}", "label": f"{_r} J<sub>{_k}</sub>", "unit": "kg m\u00b2",
+                                 "min": 0.0, "max": 3.0, "step": 0.001}
+"""The gait tab's sliders (the same ranges as the sweep's; the ankle actuated as in ``exopin gait``)."""
+
 MARKER_GRID = {"lo": 0.1, "hi": 10.0, "n": 400}
 """The log grid of :func:`~exopin.analysis.sweep.frequency_markers` (w_hat), refined in the page."""
 
@@ -58,9 +69,18 @@ def _b64(a: np.ndarray) -> str:
     return base64.b64encode(np.ascontiguousarray(a, dtype="<f8").tobytes()).decode("ascii")
 
 
-def page_data(eb: ExplorerBasis) -> dict:
+def gait_data(gb: GaitBasis) -> dict:
+    """The gait tab's part of the page's record: the stride and the basis of every speed class."""
+    return {"joints": list(GAIT_JOINTS), "kinds": list(GAIT_KINDS), "speeds": list(gb.speeds),
+            "samples": gb.samples, "period": [float(x) for x in gb.period], "qd": _b64(gb.qd),
+            "qdd": _b64(gb.qdd), "const": _b64(gb.const), "unit": _b64(gb.unit), "subject": gb.subject,
+            "standard": dict(GAIT_DEFAULT_PARAMS), "controls": GAIT_CONTROLS, "control_order": list(GAIT_CONTROLS)}
+
+
+def page_data(eb: ExplorerBasis, gb: GaitBasis | None = None) -> dict:
     """The JSON record the page's script reads."""
-    return {
+    gb = gait_basis() if gb is None else gb
+    return {"gait": gait_data(gb),
         "joints": ["hip", "knee"], "samples": eb.samples, "lengths": list(eb.lengths),
         "s1": _b64(eb.s1), "s2": _b64(eb.s2), "a": _b64(eb.a), "g": _b64(eb.g),
         "law": law_record(), "metrics": list(METRICS), "standard": dict(DEFAULT_PARAMS),
@@ -74,7 +94,10 @@ def page_data(eb: ExplorerBasis) -> dict:
 CSP = ("default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data:; "
        "connect-src 'none'; form-action 'none'")
 
-BODY = """<header>
+BODY = """<nav id="tabs"><button type="button" id="tabbtn-sweep" class="active">frequency sweep (paper's leg)</button><button
+type="button" id="tabbtn-gait">gait cycle (child in the device)</button></nav>
+<div id="tab-sweep">
+<header>
 <h1>exopin design explorer</h1>
 <p>Torque and power of the paper's two-link leg along its swing (&theta;<sub>1</sub> = 20&deg; sin(&omega;t + 180&deg;),
 &theta;<sub>2</sub> = 32.5&deg; (1 &minus; cos &omega;t)), exact for any masses, gear ratios, J<sub>e</sub> and friction:
@@ -103,17 +126,55 @@ Magnitude torque (eq. 18) is against the standard ExoRoboWalker's ideal pendulum
 <div id="plots"></div>
 <div id="readout"></div>
 </div>
-</main>"""
+</main>
+</div>
+<div id="tab-gait" hidden>
+<header>
+<h1>exopin design explorer: along a gait cycle</h1>
+<p>Torque and power at hip, knee and ankle of the device on a child (stature {stature:g} m, {mass:g} kg, segments from
+the {table} table scaled to the child; thigh {thigh:.3f} m, shank {shank:.3f} m) along the normative stride of a
+speed class (Schwartz 2008; a Fourier series through the data; stride period by Hof scaling with leg length
+{leg:.3f} m), exact for any housing masses, gear ratios, J<sub>e</sub> and friction: for the fixed stride the
+torque is linear in them, and the page multiplies a basis computed once with Pinocchio ({gsamples} samples per stride).</p>
+</header>
+<main>
+<div id="gait-side">
+<div class="lengths"><label>speed class <select id="gait-speed"></select></label>
+<label>torque <select id="gait-kind"></select></label></div>
+<div class="note">Interaction: the device alone moved along the child's motion (what an unpowered device costs the
+child). In-air: device + the child's passive leg, no ground (the paper's setting). The hip housing sits on the
+fixed pelvis; the knee housing at the knee, the ankle housing at the ankle.</div>
+<div id="gait-controls"></div>
+<label><input type="checkbox" id="gait-friction"> friction (eq. 2) at hip, knee and ankle</label>
+<div><button id="gait-pin" type="button">pin as reference</button><button id="gait-unpin" type="button">standard reference</button>
+<button id="gait-reset" type="button">reset design</button></div>
+<div class="note">Reference (dashed grey): <span id="gait-reference-label"></span></div>
+<div id="gait-message" role="alert" aria-live="polite"></div>
+<div class="note">Values outside a slider's range are clamped; text and NaN are refused. Power P = &tau; q&#775;
+(positive: the actuator does work on the leg); work per stride by the rectangle rule over the samples.</div>
+</div>
+<div>
+<div class="legend"><span class="cur">&mdash; design</span><span class="ref">- - reference</span></div>
+<div id="gait-plots"></div>
+<div id="gait-readout"></div>
+</div>
+</main>
+</div>"""
 
 
-def explorer_html(basis: ExplorerBasis | None = None, *, lengths=LENGTHS, samples: int = DEFAULT_SAMPLES) -> str:
-    """The explorer page as a string (computes the basis unless given)."""
+def explorer_html(basis: ExplorerBasis | None = None, *, lengths=LENGTHS, samples: int = DEFAULT_SAMPLES,
+                  gait: GaitBasis | None = None) -> str:
+    """The explorer page as a string (computes the bases unless given)."""
     from exopin import __version__
 
     eb = explorer_basis(lengths, samples=samples) if basis is None else basis
-    data = json.dumps(page_data(eb), sort_keys=True, separators=(",", ":"), allow_nan=False)
+    gb = gait_basis() if gait is None else gait
+    data = json.dumps(page_data(eb, gb), sort_keys=True, separators=(",", ":"), allow_nan=False)
+    sub = gb.subject
     body = BODY.format(version=html.escape(__version__), samples=eb.samples,
-                       lengths=", ".join(f"{x:.2f}" for x in eb.lengths))
+                       lengths=", ".join(f"{x:.2f}" for x in eb.lengths), stature=sub["stature"], mass=sub["mass"],
+                       table=html.escape(sub["table"]), thigh=sub["thigh"], shank=sub["shank"],
+                       leg=sub["leg_length"], gsamples=gb.samples)
     return ("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
             f"<meta http-equiv=\"Content-Security-Policy\" content=\"{CSP}\">\n"
             "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"

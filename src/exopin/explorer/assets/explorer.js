@@ -292,7 +292,7 @@
 
   function esc(s) { return String(s).replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;"); }
 
-  function panel(title, unit, omega, series, marks) {
+  function panel(title, unit, omega, series, marks, xlabel) {
     var W = 460, H = 210, L = 52, R = 10, T = 22, B = 34;
     var ylo = Infinity, yhi = -Infinity;
     series.forEach(function (s) {
@@ -317,7 +317,7 @@
       svg.push('<line x1="' + x + '" x2="' + x + '" y1="' + T + '" y2="' + (H - B) + '" class="grid"/>');
       svg.push('<text x="' + x + '" y="' + (H - B + 14) + '" class="xtick">' + fmt(t, 3) + "</text>");
     });
-    svg.push('<text x="' + ((L + W - R) / 2) + '" y="' + (H - 4) + '" class="xlabel">omega [rad/s]</text>');
+    svg.push('<text x="' + ((L + W - R) / 2) + '" y="' + (H - 4) + '" class="xlabel">' + esc(xlabel || "omega [rad/s]") + "</text>");
     svg.push('<text x="12" y="' + ((T + H - B) / 2) + '" class="ylabel" transform="rotate(-90 12 ' +
              ((T + H - B) / 2) + ')">' + esc(unit) + "</text>");
     svg.push('<rect x="' + L + '" y="' + T + '" width="' + (W - L - R) + '" height="' + (H - T - B) + '" class="frame"/>');
@@ -490,6 +490,220 @@
     }));
   }
 
+
+  // -- the gait tab: the child in the device along one stride per speed class --------------------------
+  /* tau_j(t_k) = c + m1 u1 + m2 u2 + Je qdd + tau_c sgn(qd) + b qd  (exopin/explorer/gaitbasis.py) */
+
+  var GD = DATA.gait;
+  var GJ = GD.joints, GNJ = GJ.length, GN = GD.samples, GS = GD.speeds, GK = GD.kinds;
+  var GQD = decode(GD.qd), GQDD = decode(GD.qdd), GC = decode(GD.const), GU = decode(GD.unit);
+  var GSGN = new Float64Array(GQD.length);
+  for (var gq = 0; gq < GQD.length; gq++) GSGN[gq] = Math.sign(GQD[gq]);
+  var GCONTROLS = GD.controls, GORDER = GD.control_order;
+  var gstate = JSON.parse(JSON.stringify(GD.standard));
+  var gjeDirect = {hip: false, knee: false, ankle: false};
+  var gjeValue = {hip: LAW.rotor_inertia * 160 * 160, knee: LAW.rotor_inertia * 160 * 160, ankle: LAW.rotor_inertia * 160 * 160};
+  var greference = {params: JSON.parse(JSON.stringify(GD.standard)), label: "standard device"};
+  var glast = null;
+
+  function gaitDesign(p) {
+    if (p === null || typeof p !== "object") throw new Error("params: must be an object");
+    var si = GS.indexOf(p.speed), ki = GK.indexOf(p.kind);
+    if (si < 0) throw new Error("speed: must be one of " + GS.join(", ") + ", got " + JSON.stringify(p.speed));
+    if (ki < 0) throw new Error("kind: must be one of " + GK.join(", ") + ", got " + JSON.stringify(p.kind));
+    var d = {si: si, ki: ki, m1: finite(p.m_knee, "m_knee", 0, LIMITS.max_mass, true),
+             m2: finite(p.m_ankle, "m_ankle", 0, LIMITS.max_mass, true), je: [], tc: [], b: []};
+    if (typeof p.friction !== "boolean") throw new Error("friction: must be true or false, got " + p.friction);
+    GJ.forEach(function (role) {
+      var n = p["ratio_" + role];
+      if (typeof n !== "number" || !isFinite(n) || n <= LAW.min_ratio || n > LIMITS.max_ratio) {
+        throw new Error("ratio_" + role + ": must be a finite number in (" + LAW.min_ratio.toFixed(2) + ", " +
+                        LIMITS.max_ratio + "] (b(N) > 0 in eq. 2), got " + n);
+      }
+      var je = p["je_" + role];
+      if (je === null || je === undefined) je = LAW.rotor_inertia * (n * n);   // eq. 1
+      else finite(je, "je_" + role, 0, LIMITS.max_inertia, false);
+      d.je.push(je);
+      d.tc.push(p.friction ? LAW.c0 + LAW.c1 * n : 0);                          // eq. 2
+      d.b.push(p.friction ? (LAW.b2 * n + LAW.b1) * n + LAW.b0 : 0);
+    });
+    return d;
+  }
+
+  /* Per joint tau and power along the stride and the metrics of exopin.gait.torques (summary). */
+  function gaitEvaluate(d) {
+    var sk = d.si * GN * GNJ, ck = (d.si * GK.length + d.ki) * GN * GNJ;
+    var uk = (d.si * GK.length + d.ki) * 2 * GN * GNJ, period = GD.period[d.si], out = {};
+    for (var j = 0; j < GNJ; j++) {
+      var tau = new Array(GN), power = new Array(GN), tpk = 0, tsq = 0, ppk = 0, wp = 0, wn = 0;
+      for (var k = 0; k < GN; k++) {
+        var r = k * GNJ + j, qd = GQD[sk + r];
+        var t = GC[ck + r] + d.m1 * GU[uk + r] + d.m2 * GU[uk + GN * GNJ + r] + d.je[j] * GQDD[sk + r] +
+                d.tc[j] * GSGN[sk + r] + d.b[j] * qd;
+        var p = t * qd;
+        tau[k] = t; power[k] = p;
+        tpk = Math.max(tpk, Math.abs(t)); tsq += t * t; ppk = Math.max(ppk, Math.abs(p));
+        if (p > 0) wp += p; else wn += p;
+      }
+      out[GJ[j]] = {tau: tau, power: power, torque_peak: tpk, torque_rms: Math.sqrt(tsq / GN), power_peak: ppk,
+                    work_positive: wp * (period / GN), work_negative: wn * (period / GN)};
+    }
+    return out;
+  }
+
+  function gsay(text) { var el = $("gait-message"); el.textContent = text; el.className = text ? "warn" : ""; }
+
+  function gaitParams() {
+    var p = {speed: gstate.speed, kind: gstate.kind, m_knee: gstate.m_knee, m_ankle: gstate.m_ankle,
+             friction: gstate.friction};
+    GJ.forEach(function (r) { p["ratio_" + r] = gstate["ratio_" + r]; p["je_" + r] = gjeDirect[r] ? gjeValue[r] : null; });
+    return p;
+  }
+
+  function gvalue(key) { return key.indexOf("je_") === 0 ? gjeValue[key.slice(3)] : gstate[key]; }
+
+  function gsync(key) {
+    var v = gvalue(key), s = $("gslider-" + key), b = $("gbox-" + key);
+    if (s) s.value = String(v);
+    if (b) b.value = fmt(v, 6);
+  }
+
+  function gsyncAll() {
+    GORDER.forEach(gsync);
+    GJ.forEach(function (r) {
+      $("gdirect-je_" + r).checked = gjeDirect[r];
+      $("gslider-je_" + r).disabled = !gjeDirect[r];
+      $("gbox-je_" + r).disabled = !gjeDirect[r];
+    });
+    $("gait-friction").checked = gstate.friction;
+    $("gait-speed").value = gstate.speed;
+    $("gait-kind").value = gstate.kind;
+  }
+
+  /* A typed or slid value: NaN and text refused, out of range clamped, each with a one-line message. */
+  function gaccept(key, raw) {
+    var c = GCONTROLS[key];
+    if (!c) { gsay("unknown control " + key); return {ok: false, message: "unknown control " + key}; }
+    var text = typeof raw === "string" ? raw.trim() : raw;
+    var x = (typeof text === "number") ? text : (text === "" || text === null || text === undefined ? NaN : Number(text));
+    var msg = "";
+    if (!isFinite(x)) {
+      msg = c.name + ": " + JSON.stringify(String(raw)) + " is not a finite number; kept " + fmt(gvalue(key)) +
+            (c.unit ? " " + c.unit : "");
+      gsay(msg); gsync(key);
+      return {ok: false, message: msg};
+    }
+    if (x < c.min || x > c.max) {
+      var y = Math.min(c.max, Math.max(c.min, x));
+      msg = c.name + ": " + fmt(x, 6) + (c.unit ? " " + c.unit : "") + " is outside [" + c.min + ", " + c.max +
+            "]; clamped to " + fmt(y, 6);
+      x = y;
+    }
+    if (key.indexOf("je_") === 0) gjeValue[key.slice(3)] = x; else gstate[key] = x;
+    gsync(key); gsay(msg); grender();
+    return {ok: true, value: x, message: msg};
+  }
+
+  function grender() {
+    var p = gaitParams(), d = gaitDesign(p);
+    var rp = Object.assign({}, greference.params, {speed: gstate.speed, kind: gstate.kind});
+    var cur = gaitEvaluate(d), ref = gaitEvaluate(gaitDesign(rp));
+    var x = new Array(GN);
+    for (var k = 0; k < GN; k++) x[k] = 100 * k / GN;
+    var html = [], kindLabel = gstate.kind === "air" ? "in-air" : "interaction";
+    GJ.forEach(function (j) {
+      html.push('<div class="cell" id="gplot-tau-' + j + '">' + panel(j + ": " + kindLabel + " torque", "N m", x,
+                [{y: ref[j].tau, cls: "ref"}, {y: cur[j].tau, cls: "cur"}], [], "gait cycle [%]") + "</div>");
+      html.push('<div class="cell" id="gplot-power-' + j + '">' + panel(j + ": power", "W", x,
+                [{y: ref[j].power, cls: "ref"}, {y: cur[j].power, cls: "cur"}], [], "gait cycle [%]") + "</div>");
+    });
+    $("gait-plots").innerHTML = html.join("");
+    var rows = ['<tr><th></th>' + GJ.map(function (j) { return "<th>" + j + "</th>"; }).join("") + "</tr>"];
+    [["torque_peak", "peak |\u03c4| [N m]"], ["torque_rms", "RMS \u03c4 [N m]"], ["power_peak", "peak |P| [W]"],
+     ["work_positive", "positive work per stride [J]"], ["work_negative", "negative work per stride [J]"]].forEach(function (m) {
+      rows.push("<tr><td>" + m[1] + "</td>" + GJ.map(function (j) {
+        return "<td>" + fmt(cur[j][m[0]], 4) + " <span class=\"refv\">(ref " + fmt(ref[j][m[0]], 4) + ")</span></td>";
+      }).join("") + "</tr>");
+    });
+    rows.push("<tr><td>J<sub>e</sub> [kg m\u00b2], \u03c4<sub>c</sub> [N m], b [N m s/rad]</td>" + GJ.map(function (j, jt) {
+      return "<td>" + fmt(d.je[jt], 5) + ", " + fmt(d.tc[jt], 4) + ", " + fmt(d.b[jt], 4) + "</td>";
+    }).join("") + "</tr>");
+    $("gait-readout").innerHTML = "<table>" + rows.join("") + "</table><div class=\"note\">stride period " +
+      fmt(GD.period[d.si], 4) + " s (" + esc(gstate.speed) + ")</div>";
+    $("gait-reference-label").textContent = greference.label;
+    GJ.forEach(function (r, jt) {
+      if (!gjeDirect[r]) {
+        $("gbox-je_" + r).value = fmt(d.je[jt], 6);
+        $("gslider-je_" + r).value = String(Math.min(GCONTROLS["je_" + r].max, d.je[jt]));
+      }
+    });
+    glast = {params: p, reference_params: rp, design: cur, reference: ref};
+  }
+
+  function gsafely(f) {
+    return function (ev) {
+      try { return f(ev); } catch (e) { gsay("error: " + (e && e.message ? e.message : e)); return undefined; }
+    };
+  }
+
+  function gbuild() {
+    var html = [];
+    GORDER.forEach(function (key) {
+      var c = GCONTROLS[key], role = key.indexOf("je_") === 0 ? key.slice(3) : null;
+      html.push('<div class="control" id="gcontrol-' + key + '"><label for="gslider-' + key + '">' + c.label +
+                (c.unit ? " [" + c.unit + "]" : "") + "</label>" +
+                (role ? '<label class="direct"><input type="checkbox" id="gdirect-' + key + '"> set directly</label>' : "") +
+                '<div class="row"><input type="range" id="gslider-' + key + '" min="' + c.min + '" max="' + c.max +
+                '" step="' + c.step + '"><input type="text" inputmode="decimal" id="gbox-' + key + '" size="8"></div></div>');
+    });
+    $("gait-controls").innerHTML = html.join("");
+    $("gait-speed").innerHTML = GS.map(function (s) { return '<option value="' + s + '">' + s.replace("_", " ") + "</option>"; }).join("");
+    $("gait-kind").innerHTML = GK.map(function (k) { return '<option value="' + k + '">' + (k === "air" ? "in-air" : k) + "</option>"; }).join("");
+    ["speed", "kind"].forEach(function (key) {
+      $("gait-" + key).addEventListener("change", gsafely(function () {
+        var v = $("gait-" + key).value, list = key === "speed" ? GS : GK;
+        if (list.indexOf(v) < 0) { gsay(key + ": " + JSON.stringify(v) + " is not one of " + list.join(", ") + "; kept"); gsyncAll(); return; }
+        gstate[key] = v; gsay(""); grender();
+      }));
+    });
+    GORDER.forEach(function (key) {
+      $("gslider-" + key).addEventListener("input", gsafely(function () { gaccept(key, $("gslider-" + key).value); }));
+      $("gbox-" + key).addEventListener("change", gsafely(function () { gaccept(key, $("gbox-" + key).value); }));
+    });
+    GJ.forEach(function (r, jt) {
+      $("gdirect-je_" + r).addEventListener("change", gsafely(function () {
+        var shown = gaitDesign(gaitParams()).je[jt];
+        gjeDirect[r] = $("gdirect-je_" + r).checked;
+        if (gjeDirect[r]) gjeValue[r] = Math.min(GCONTROLS["je_" + r].max, shown);
+        gsyncAll(); grender();
+      }));
+    });
+    $("gait-friction").addEventListener("change", gsafely(function () { gstate.friction = $("gait-friction").checked; grender(); }));
+    $("gait-pin").addEventListener("click", gsafely(function () {
+      greference = {params: gaitParams(), label: "pinned design (m1 " + fmt(gstate.m_knee) + " kg, m2 " + fmt(gstate.m_ankle) +
+                    " kg, N " + GJ.map(function (r) { return fmt(gstate["ratio_" + r]); }).join("/") + ")"};
+      grender();
+    }));
+    $("gait-unpin").addEventListener("click", gsafely(function () {
+      greference = {params: JSON.parse(JSON.stringify(GD.standard)), label: "standard device"}; grender();
+    }));
+    $("gait-reset").addEventListener("click", gsafely(function () {
+      var keep = {speed: gstate.speed, kind: gstate.kind};
+      gstate = Object.assign(JSON.parse(JSON.stringify(GD.standard)), keep);
+      gjeDirect = {hip: false, knee: false, ankle: false};
+      gsay(""); gsyncAll(); grender();
+    }));
+  }
+
+  function showTab(name) {
+    if (name !== "sweep" && name !== "gait") throw new Error("tab: must be sweep or gait, got " + JSON.stringify(name));
+    $("tab-sweep").hidden = name !== "sweep";
+    $("tab-gait").hidden = name !== "gait";
+    $("tabbtn-sweep").className = name === "sweep" ? "active" : "";
+    $("tabbtn-gait").className = name === "gait" ? "active" : "";
+    return name;
+  }
+
   // -- the API for tests and scripts ---------------------------------------------------------------
 
   function guard(f) {
@@ -512,7 +726,27 @@
     state: function () { return JSON.parse(JSON.stringify(Object.assign({}, state, designParams()))); },
     curves: function () { return JSON.parse(JSON.stringify(last)); },
     lengths: LENGTHS.slice(),
-    message: function () { return $("message").textContent; }
+    message: function () { return $("message").textContent; },
+    /* gaitMetrics(params) -> {hip: {tau: [...], power: [...], torque_peak, ...}, knee, ankle}, or {error}. */
+    gaitMetrics: guard(function (params) { return gaitEvaluate(gaitDesign(params)); }),
+    /* gaitSet(key, value): a gait control as if typed (speed and kind: one of the choices). */
+    gaitSet: guard(function (key, raw) {
+      if (key === "speed" || key === "kind") {
+        var list = key === "speed" ? GS : GK;
+        if (list.indexOf(raw) < 0) {
+          var m = key + ": " + JSON.stringify(String(raw)) + " is not one of " + list.join(", ") + "; kept " + gstate[key];
+          gsay(m); return {ok: false, message: m};
+        }
+        gstate[key] = raw; gsyncAll(); gsay(""); grender(); return {ok: true, value: raw, message: ""};
+      }
+      if (key === "friction") { gstate.friction = !!raw; gsyncAll(); grender(); return {ok: true, value: !!raw, message: ""}; }
+      return gaccept(key, raw);
+    }),
+    gaitState: function () { return JSON.parse(JSON.stringify(Object.assign({}, gstate, gaitParams()))); },
+    gaitCurves: function () { return JSON.parse(JSON.stringify(glast)); },
+    gaitMessage: function () { return $("gait-message").textContent; },
+    tab: guard(function (name) { return showTab(name); }),
+    speeds: GS.slice()
   };
 
   /* A design in the address: explorer.html#m_knee=2&ratio_knee=50&je_knee=1.5&friction=0&thigh=0.35
@@ -522,6 +756,7 @@
     if (!text) return;
     text.split("&").forEach(function (item) {
       var kv = item.split("="), key = decodeURIComponent(kv[0] || ""), raw = decodeURIComponent(kv[1] || "");
+      if (key === "tab") return;
       if (key === "friction") { state.friction = !(raw === "0" || raw === "false" || raw === "off"); return; }
       if (key === "thigh" || key === "shank") {
         var x = Number(raw);
@@ -538,5 +773,11 @@
     say(notes.join("; "));
   }
 
-  safely(function () { build(); syncAll(); render(); fromHash(); render(); $("status").textContent = "ready"; })();
+  safely(function () {
+    build(); syncAll(); render(); fromHash(); render();
+    gbuild(); gsyncAll(); grender();
+    ["sweep", "gait"].forEach(function (t) { $("tabbtn-" + t).addEventListener("click", safely(function () { showTab(t); })); });
+    if (/(^#|&)tab=gait/.test(window.location.hash || "")) showTab("gait");
+    $("status").textContent = "ready";
+  })();
 })();
