@@ -284,3 +284,114 @@ def test_notebook_frame_works(browser, tmp_path):
         assert browser.execute_script("return window.__errors") == []
     finally:
         browser.switch_to.default_content()
+
+
+# -- the gait tab ----------------------------------------------------------------------------------------
+
+def _gpath(driver, what: str, joint: str, series: str = "cur") -> str:
+    return driver.execute_script(f"return document.querySelector('#gplot-{what}-{joint} path.curve.{series}')"
+                                 ".getAttribute('d')")
+
+
+def test_gait_metrics_equal_gait_torques(page):
+    from test_gait_tab import random_gait_params, reference_torques, summary_close
+
+    from exopin.explorer.gaitbasis import GAIT_JOINTS
+
+    rng = np.random.default_rng(1818)
+    for _ in range(10):
+        p = random_gait_params(rng)
+        got = page.execute_script("return exopinExplorer.gaitMetrics(arguments[0])", p)
+        assert "error" not in got, got
+        assert set(got) == set(GAIT_JOINTS)
+        res = reference_torques(p, 200)
+        for k, j in enumerate(GAIT_JOINTS):
+            for key, want in (("tau", res.tau[p["kind"]][:, k]), ("power", res.power(p["kind"])[:, k])):
+                a = np.asarray(got[j][key])
+                assert a.shape == want.shape
+                assert np.max(np.abs(a - want)) <= 1e-9 * np.max(np.abs(want)), (p, j, key)
+        summary_close(got, res, p["kind"], 1e-9)
+
+
+def test_gait_tab_switch_and_curves(page):
+    from selenium.webdriver.support.ui import Select
+
+    assert not page.find_element("id", "tab-gait").is_displayed()
+    page.find_element("id", "tabbtn-gait").click()
+    assert page.find_element("id", "tab-gait").is_displayed()
+    assert not page.find_element("id", "tab-sweep").is_displayed()
+    for what in ("tau", "power"):
+        for j in ("hip", "knee", "ankle"):
+            d = _gpath(page, what, j)
+            assert d.startswith("M") and d.count("L") == 199
+            assert _gpath(page, what, j, "ref") == d  # the design is the reference at first
+    assert "standard device" in page.find_element("id", "gait-reference-label").text
+    d0 = {j: _gpath(page, "tau", j) for j in ("hip", "knee", "ankle")}
+    Select(page.find_element("id", "gait-speed")).select_by_value("very_fast")
+    assert page.execute_script("return exopinExplorer.gaitState().speed") == "very_fast"
+    d1 = {j: _gpath(page, "tau", j) for j in d0}
+    assert all(d1[j] != d0[j] for j in d0)
+    assert _gpath(page, "tau", "hip", "ref") == d1["hip"]  # the reference follows the speed
+    Select(page.find_element("id", "gait-kind")).select_by_value("air")
+    d2 = {j: _gpath(page, "tau", j) for j in d0}
+    assert d2["hip"] != d1["hip"] and "in-air" in page.find_element("id", "gplot-tau-hip").text
+    # a slider moves the design's curve and not the reference's; the plot is what gaitMetrics says
+    c2 = page.execute_script("return exopinExplorer.gaitCurves()")
+    r = page.execute_script("return exopinExplorer.gaitSet('m_knee', 3.5)")
+    assert r["ok"]
+    curves = page.execute_script("return exopinExplorer.gaitCurves()")
+    assert _gpath(page, "tau", "hip") != d2["hip"] and curves["design"]["hip"]["tau"] != c2["design"]["hip"]["tau"]
+    assert curves["reference"] == c2["reference"]
+    assert _gpath(page, "tau", "knee") == d2["knee"]  # a mass on the thigh does not load the knee
+    s = page.execute_script("return exopinExplorer.gaitState()")
+    assert curves["design"] == page.execute_script("return exopinExplorer.gaitMetrics(arguments[0])", s)
+    readout = page.find_element("id", "gait-readout").text
+    assert "peak |" in readout and "positive work per stride" in readout and "(ref " in readout
+    page.find_element("id", "gait-pin").click()
+    assert _gpath(page, "tau", "hip", "ref") == _gpath(page, "tau", "hip")
+    assert "pinned design" in page.find_element("id", "gait-reference-label").text
+    # Je set directly and friction off change the curves
+    page.find_element("id", "gdirect-je_ankle").click()
+    assert page.execute_script("return exopinExplorer.gaitSet('je_ankle', 2.0)")["ok"]
+    page.find_element("id", "gait-friction").click()
+    s = page.execute_script("return exopinExplorer.gaitState()")
+    assert s["je_ankle"] == 2.0 and s["friction"] is False and s["je_knee"] is None
+    assert _gpath(page, "tau", "ankle") != _gpath(page, "tau", "ankle", "ref")
+    page.find_element("id", "tabbtn-sweep").click()
+    assert page.find_element("id", "tab-sweep").is_displayed() and not page.find_element("id", "tab-gait").is_displayed()
+
+
+def test_gait_bad_values_refused(page):
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+
+    from exopin.explorer.gaitbasis import GAIT_DEFAULT_PARAMS
+
+    page.find_element("id", "tabbtn-gait").click()
+    box = page.find_element("id", "gbox-ratio_ankle")
+    d0 = _gpath(page, "tau", "ankle")
+
+    def message() -> str:
+        el = page.find_element(By.ID, "gait-message")
+        assert el.is_displayed()
+        text = el.text
+        assert "\n" not in text
+        return text
+
+    for text in ("NaN", "abc", ""):
+        box.send_keys(Keys.CONTROL, "a")
+        box.send_keys(Keys.BACKSPACE)
+        box.send_keys(text + Keys.ENTER)
+        assert "ratio_ankle" in message() and "not a finite number" in message() and "kept 160" in message()
+    assert _gpath(page, "tau", "ankle") == d0
+    r = page.execute_script("return exopinExplorer.gaitSet('m_ankle', 40)")
+    assert r["value"] == 5.0 and "clamped to 5" in message()
+    r = page.execute_script("return exopinExplorer.gaitSet('speed', 'sprint')")
+    assert not r["ok"] and "speed" in message() and "sprint" in message()
+    assert page.execute_script("return exopinExplorer.gaitState().speed") == "free"
+    for bad in ({**GAIT_DEFAULT_PARAMS, "speed": "sprint"}, {**GAIT_DEFAULT_PARAMS, "kind": "walking"},
+                {**GAIT_DEFAULT_PARAMS, "m_knee": "1.0"}, {**GAIT_DEFAULT_PARAMS, "m_ankle": None}, {**GAIT_DEFAULT_PARAMS, "ratio_ankle": 10},
+                {**GAIT_DEFAULT_PARAMS, "je_hip": -1}, {**GAIT_DEFAULT_PARAMS, "friction": "yes"}, None):
+        got = page.execute_script("return exopinExplorer.gaitMetrics(arguments[0])", bad)
+        assert set(got) == {"error"} and got["error"] and "\n" not in got["error"], (bad, got)
+    assert page.execute_script("return window.__errors") == []

@@ -1,0 +1,103 @@
+"""The explorer's gait tab without a browser: the linear basis against exopin.gait.torques.
+
+The basis (gaitbasis.py) is built from differences of the engine's torques on three
+designs; the reference here is :func:`~exopin.gait.torques.gait_torques` on the models of
+each random design itself (fresh URDF, fresh Pinocchio model, the Actuator's eqs. 1-2).
+"Relative" is against the largest |tau| (or |P|) of each joint's curve: a curve crosses
+zero, where a pointwise relative error means nothing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from exopin.explorer.gaitbasis import (GAIT_DEFAULT_PARAMS, GAIT_JOINTS, GAIT_KINDS, basis_torque, gait_basis,
+                                       gait_design, gait_metrics, standard_device)
+from exopin.gait.normative import SPEEDS
+from exopin.gait.torques import gait_torques
+from exopin.gait.trajectory import normative_trajectory
+from exopin.leg.model import as_leg
+
+
+@pytest.fixture(scope="module")
+def gb():
+    return gait_basis()
+
+
+def random_gait_params(rng: np.random.Generator) -> dict:
+    direct = rng.random(3) < 0.35
+    p = {"speed": str(rng.choice(SPEEDS)), "kind": str(rng.choice(GAIT_KINDS)),
+         "m_knee": float(rng.uniform(0.1, 5.0)), "m_ankle": float(rng.uniform(0.1, 5.0)),
+         "friction": bool(rng.random() < 0.6)}
+    for r, d in zip(GAIT_JOINTS, direct):
+        p[f"ratio_{r}"] = float(rng.uniform(30, 200))
+        p[f"je_{r}"] = float(rng.uniform(0, 3)) if d else None
+    return p
+
+
+def reference_torques(p: dict, n: int):
+    """gait_torques of the design itself: interaction on the device alone, in-air on device + child."""
+    d = gait_design(p)
+    traj = normative_trajectory(p["speed"], joints=GAIT_JOINTS, leg_length=d.subject.leg_length)
+    return gait_torques(as_leg(d.with_(body="exo")), traj, air_leg=as_leg(d.with_(body="both")), n=n)
+
+
+def assert_curve_close(a, b, rtol: float, what: str) -> None:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    scale = np.max(np.abs(b), axis=0)
+    assert np.all(scale > 0), what
+    assert np.all(np.abs(a - b) <= rtol * scale), (what, np.max(np.abs(a - b) / scale))
+
+
+def summary_close(ours: dict, res, kind: str, rtol: float) -> None:
+    s = res.summary()
+    for j in GAIT_JOINTS:
+        row = s[(s.joint == j) & (s.kind == kind)].iloc[0]
+        for m in ("torque_peak", "torque_rms", "power_peak"):
+            assert ours[j][m] == pytest.approx(row[m], rel=rtol, abs=0), (j, m)
+        wscale = abs(row["work_positive"]) + abs(row["work_negative"])
+        for m in ("work_positive", "work_negative"):
+            assert abs(ours[j][m] - row[m]) <= rtol * wscale, (j, m)
+
+
+def test_basis_shape(gb):
+    assert gb.speeds == tuple(SPEEDS) and gb.samples == 200
+    assert gb.const.shape == (5, 2, 200, 3) and gb.unit.shape == (5, 2, 2, 200, 3)
+    assert np.all(np.diff(gb.period) < 0)  # faster classes: shorter strides
+    # the knee housing rides on the thigh: it cannot load the knee or the ankle joint
+    assert np.all(gb.unit[:, :, 0, :, 1:] == 0)
+    # the ankle housing sits at the ankle joint's axis: it loads hip and knee, not the ankle
+    assert np.max(np.abs(gb.unit[:, :, 1, :, 2])) < 1e-12 and np.max(np.abs(gb.unit[:, :, 1, :, :2])) > 0.1
+    # the device alone carries no fixed parts (massless bars, hip housing on the pelvis); the in-air kind the child
+    assert np.max(np.abs(gb.const[:, 0])) < 1e-12 and np.max(np.abs(gb.const[:, 1])) > 1.0
+    # the housings are the device's: interaction and in-air share them
+    np.testing.assert_allclose(gb.unit[:, 0], gb.unit[:, 1], rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_basis_reproduces_gait_torques(gb, seed):
+    rng = np.random.default_rng(1800 + seed)
+    p = random_gait_params(rng)
+    res = reference_torques(p, gb.samples)
+    for kind in GAIT_KINDS:
+        assert_curve_close(basis_torque(gb, {**p, "kind": kind}), res.tau[kind], 1e-9, f"{seed} {kind}")
+        m = gait_metrics(gb, {**p, "kind": kind})
+        assert_curve_close(np.column_stack([m[j]["power"] for j in GAIT_JOINTS]), res.power(kind), 1e-9,
+                           f"{seed} {kind} power")
+        summary_close(m, res, kind, 1e-9)
+
+
+def test_standard_device_is_the_default(gb):
+    d = standard_device()
+    assert d.joint_names == GAIT_JOINTS and d.subject.stature == 1.15 and d.subject.mass == 21.0
+    assert gait_design(GAIT_DEFAULT_PARAMS).leg == d.leg
+    res = reference_torques({**GAIT_DEFAULT_PARAMS, "speed": "very_fast"}, gb.samples)
+    assert_curve_close(basis_torque(gb, {**GAIT_DEFAULT_PARAMS, "speed": "very_fast", "kind": "air"}),
+                       res.tau["air"], 1e-9, "standard")
+
+
+def test_speeds_differ(gb):
+    t = [basis_torque(gb, {**GAIT_DEFAULT_PARAMS, "speed": s}) for s in SPEEDS]
+    for a, b in zip(t, t[1:]):
+        assert np.max(np.abs(a - b)) > 0.1
