@@ -60,8 +60,9 @@ def test_no_module_imports_a_private_name_of_another_folder():
 
 
 ORDER = ("exceptions", "checks", "io", "leg", "dynamics", "analysis", "actuators", "crosscheck", "plots",
-         "viewer", "explorer", "paper", "gait", "cli", "__init__", "__main__")
-"""The folders (and top-level modules) in the order of the flow design -> ... -> reports."""
+         "viewer", "paper", "gait", "explorer", "cli", "__init__", "__main__")
+"""The folders (and top-level modules) in the order of the flow design -> ... -> reports (the explorer
+after gait: its second tab carries the gait torques' basis)."""
 ALLOWED_BACKWARD = {("dynamics", "exopin.analysis.metrics")}
 """The one backward import: the batched engines reduce through the one metric kernel."""
 
