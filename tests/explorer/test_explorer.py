@@ -154,3 +154,4 @@ def test_readme_states_the_size(page):
     assert m, "the README's explorer section states the page size"
     assert float(m.group(1)) == round(len(page.encode()) / 1e6, 1)
     assert (REPO / "docs" / "explorer.png").stat().st_size > 10_000
+    assert (REPO / "docs" / "explorer_gait.png").stat().st_size > 10_000 and "docs/explorer_gait.png" in text
