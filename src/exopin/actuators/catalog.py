@@ -103,6 +103,9 @@ TEXT_FIELDS = ("name", "description", "source", "placeholder")
 EQ2_COEFFICIENTS = ("c0", "c1", "b2", "b1", "b0")
 FRICTION_FIELDS = ("law", "source", "placeholder", "note", "coulomb", "viscous") + EQ2_COEFFICIENTS
 MAX_VALUE = 1e9
+KIND_MAX = {"mass": 100.0}
+"""Largest value per unit kind where :data:`MAX_VALUE` is too loose: an actuator of a leg
+weighs at most 100 kg (a heavier entry is a typo in the catalog, reported there)."""
 
 
 def builtin_path() -> Path:
@@ -134,13 +137,17 @@ def parse_quantity(value: Any, kind: str, *, where: _Where, fld: str) -> float:
     if isinstance(value, (int, float)):
         x = float(value)
     elif isinstance(value, str):
-        m = _NUMBER_UNIT.match(value)
-        if not m:
-            raise where.err(fld, f"must be a number or '<number> <unit>', got {value!r}")
-        x = float(m.group(1))
-        unit = m.group(2)
+        from exopin.units import QuantityError, normalise_unit, split_quantity
+
+        try:
+            x, unit = split_quantity(value)
+        except QuantityError as e:
+            msg = str(e)
+            if msg.startswith("must be a number,"):
+                msg = f"must be a number or '<number> <unit>', got {value!r}"
+            raise where.err(fld, msg) from None
         if unit:
-            key = re.sub(r"[\s*.\u00b7]", "", unit)
+            key = normalise_unit(unit)
             if key not in scales:
                 raise where.err(fld, f"unknown unit {unit!r} (accepted: {_UNIT_LABELS[kind]})")
             x *= scales[key]
@@ -152,8 +159,10 @@ def parse_quantity(value: Any, kind: str, *, where: _Where, fld: str) -> float:
 
 
 def _check_range(x: float, *, where: _Where, fld: str, kind: str, low: float = 0.0,
-                 allow_low: bool = False, high: float = MAX_VALUE) -> float:
+                 allow_low: bool = False, high: float | None = None) -> float:
     si = UNITS[kind][0]
+    if high is None:
+        high = KIND_MAX.get(kind, MAX_VALUE)
     if not ((x >= low if allow_low else x > low) and x <= high):
         op = ">=" if allow_low else ">"
         raise where.err(fld, f"must be {op} {low:g}{' ' + si if si else ''} and <= {high:g}, got {x:g}")
@@ -689,6 +698,12 @@ def load_catalog(paths: str | os.PathLike[str] | Iterable[str | os.PathLike[str]
         paths = [BUILTIN]
     elif isinstance(paths, (str, os.PathLike)):
         paths = [paths]
+    elif isinstance(paths, bytes) or not isinstance(paths, Iterable):
+        raise CatalogError(f"catalog: must be a path, 'builtin' or a list of them, got {type(paths).__name__}")
+    paths = list(paths)
+    for p in paths:
+        if not isinstance(p, (str, os.PathLike)):
+            raise CatalogError(f"catalog: each must be a path or 'builtin', got {type(p).__name__}")
     cat = Catalog()
     for p in paths:
         cat = cat.merged(read_catalog(p))

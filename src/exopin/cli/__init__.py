@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import importlib
 import math
-import re
 import sys
 import warnings
 
@@ -30,8 +29,6 @@ _UNIT_SCALE = {
     "s": {"s": 1.0},
     "": {},
 }
-_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:nan|inf|infinity))\s*(\S*)\s*$",
-                     re.IGNORECASE)
 
 
 def number(unit: str = "", *, integer: bool = False):
@@ -41,17 +38,18 @@ def number(unit: str = "", *, integer: bool = False):
     refused. The range is checked by the library (exit status 1).
     """
     def parse(text: str) -> float | int:
-        m = _NUMBER.match(text)
-        if not m:
-            kind = f" (optionally with a unit: {', '.join(_UNIT_SCALE[unit])})" if _UNIT_SCALE[unit] else ""
-            raise argparse.ArgumentTypeError(f"must be a {'whole ' if integer else ''}number{kind}, got {text!r}")
-        value, suffix = float(m.group(1)), m.group(2)
-        if suffix:
-            scales = _UNIT_SCALE[unit]
-            if suffix not in scales:
-                accepted = ", ".join(scales) if scales else "none (a plain number)"
-                raise argparse.ArgumentTypeError(f"unit {suffix!r} not accepted; units: {accepted}")
-            value *= scales[suffix]
+        from exopin.units import QuantityError, quantity
+
+        try:
+            value = quantity(text, _UNIT_SCALE[unit])
+        except QuantityError as e:
+            msg = str(e)
+            if msg.startswith("must be a number,") and _UNIT_SCALE[unit]:
+                msg = (f"must be a {'whole ' if integer else ''}number (optionally with a unit: "
+                       f"{', '.join(_UNIT_SCALE[unit])}), got {text!r}")
+            elif integer and msg.startswith("must be a number,"):
+                msg = f"must be a whole number, got {text!r}"
+            raise argparse.ArgumentTypeError(msg) from None
         if integer:
             if not math.isfinite(value) or value != int(value):
                 raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}")
@@ -169,6 +167,7 @@ class Common:
         g.add_argument("--inertia-scale", type=number(), help="multiply Je of hip and knee")
         g.add_argument("--no-friction", action="store_true", help="no joint friction (tau_f = 0)")
         g.add_argument("--no-inertia", action="store_true", help="no reflected inertia (Je = 0)")
+        Common.add_range_check(p)
         Common.add_exo_options(p)
 
     @staticmethod
@@ -250,6 +249,13 @@ class Common:
             return True
         spec = cls.design_spec(args)
         return bool(spec["subject"] or spec["exo"] or spec["leg"])
+
+    @staticmethod
+    def add_range_check(p: argparse.ArgumentParser) -> None:
+        """``--no-range-check``: accept foreign URDF values outside the human-scale ranges."""
+        p.add_argument("--no-range-check", action="store_true",
+                       help="accept URDF masses, lengths, inertias and friction outside the human-scale "
+                            "ranges (finiteness and size limits are still checked)")
 
     @staticmethod
     def design_params(args: argparse.Namespace) -> dict:
@@ -369,6 +375,13 @@ class Common:
         p.add_argument("-o", "--output", required=required, help=help)
 
     @staticmethod
+    def add_limits(p: argparse.ArgumentParser) -> None:
+        """``--max-memory`` and ``--max-work``: the limits of the work estimate (README, Reliability)."""
+        from exopin.limits import add_work_options
+
+        add_work_options(p)
+
+    @staticmethod
     def add_quiet(p: argparse.ArgumentParser) -> None:
         """``-q/--quiet``: no progress bar."""
         p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
@@ -467,6 +480,17 @@ def short_usage(cmd: argparse.ArgumentParser) -> str:
     return "usage: " + " ".join(words)
 
 
+def _is_number(word: str) -> bool:
+    """True if ``word`` reads as a number (with or without a unit)."""
+    from exopin.units import QuantityError, split_quantity
+
+    try:
+        split_quantity(word)
+    except QuantityError:
+        return False
+    return True
+
+
 def _unknown_arguments(parser: Parser, args: argparse.Namespace, extras: list[str]) -> int:
     """Report arguments no option took, on one line: name the command, suggest the nearest option,
     and show its usage."""
@@ -480,7 +504,7 @@ def _unknown_arguments(parser: Parser, args: argparse.Namespace, extras: list[st
         msg = f"exopin {args.command}: unknown option {opt}{hint}"
     else:
         hint = ""
-        if _NUMBER.match(word):
+        if _is_number(word):
             hint = " (several values are one comma-separated list, e.g. --omega 1,4,8)"
         msg = f"exopin {args.command}: unexpected argument {word!r}{hint}"
     sys.stderr.write(f"{msg}; {short_usage(cmd)} (exopin {args.command} -h lists the options)\n")
@@ -521,6 +545,45 @@ def _catch_sigterm():
     return signal.signal(signal.SIGTERM, _on_sigterm)
 
 
+class _ClosedStream:
+    """Stands in for a standard stream that was closed at start-up (``exopin sweep >&-``):
+    writing to it is an input error (exit 1, one line on stderr), not an AttributeError."""
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def write(self, text: str) -> int:
+        from exopin.exceptions import OutputError
+
+        raise OutputError(f"output: standard {self.name} is closed; give -o FILE")
+
+    def flush(self) -> None:
+        pass
+
+    def isatty(self) -> bool:
+        return False
+
+    def fileno(self) -> int:
+        import io
+
+        raise io.UnsupportedOperation("closed standard stream")
+
+
+def _guard_streams() -> None:
+    if sys.stdout is None:
+        sys.stdout = _ClosedStream("output")
+    if sys.stderr is None:  # nowhere to report to: messages are dropped, the exit status still says
+        sys.stderr = _DroppedStream()
+
+
+class _DroppedStream(_ClosedStream):
+    def __init__(self):
+        super().__init__("error")
+
+    def write(self, text: str) -> int:
+        return len(text)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``exopin`` command.
 
@@ -529,6 +592,7 @@ def main(argv: list[str] | None = None) -> int:
     same cleanup as an error (no partial file, no temp file).
     """
     _SHOWN.clear()
+    _guard_streams()
     warnings.showwarning = _one_line_warning
     warnings.simplefilter("always", ExopinWarning)
     words = sys.argv[1:] if argv is None else list(argv)
@@ -553,6 +617,9 @@ def main(argv: list[str] | None = None) -> int:
         return _unknown_arguments(parser, args, extras)
     args.argv = list(words)
     previous = _catch_sigterm()
+    from exopin.leg import ranges
+
+    ranges.CHECK_RANGES = not getattr(args, "no_range_check", False)
     try:
         return int(args._run(args) or 0)
     except ExopinError as e:
@@ -565,7 +632,15 @@ def main(argv: list[str] | None = None) -> int:
         return 143 if term else 130
     except BrokenPipeError:
         return 1
+    except MemoryError:
+        print(f"exopin {args.command}: error: out of memory; use fewer samples, designs or frequencies "
+              "(the README's 'Reliability and limits' lists the limits)", file=sys.stderr)
+        return 1
+    except RecursionError:
+        print(f"exopin {args.command}: error: the input is nested too deeply", file=sys.stderr)
+        return 1
     finally:
+        ranges.CHECK_RANGES = True
         if previous is not None:
             import signal
 

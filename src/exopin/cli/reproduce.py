@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+STUDY_DESIGNS = 101
+"""Designs of Figs. 4-10 (for the work estimate)."""
+SENSITIVITY_DESIGNS = 24 * 8
+"""Designs the sensitivity tables evaluate (24 cases x the Fig. 8 and 10 designs)."""
+
 
 def add_parser(sub, common):
     p = sub.add_parser("reproduce", help="regenerate the paper's study (Figs. 4-10, claims, report)",
@@ -20,6 +25,7 @@ def add_parser(sub, common):
     p.add_argument("--freeswing", action="store_true",
                    help="add the free-swing section: 25 small-amplitude simulations of the unpowered leg "
                         "against the Figs. 5 and 7 trends (15-30 s more on a 2-core machine; its own progress bar)")
+    common.add_limits(p)
     common.add_quiet(p)
     p.add_argument("-v", "--verbose", action="store_true",
                    help="without a terminal, print one line per stage to stderr")
@@ -59,8 +65,30 @@ def run(args) -> int:
 
     from exopin.cli import Common
 
+    from exopin.exceptions import TrajectoryError
+    from exopin.limits import check_work
+    from exopin.paper.reproduce import MIN_OMEGAS
+
     check_output_dir(args.output, create=False)
-    cfg = StudyConfig(base=Common.paper_design_from_args(args, "reproduce"), trajectory=Common.trajectory_from_args(args),
+    samples = check_samples(args.samples)
+    if not MIN_OMEGAS <= args.n_omega <= 100_000:
+        raise TrajectoryError(f"n-omega: must be an integer in [{MIN_OMEGAS}, 100000] (the study locates "
+                              f"minima and bands on the grid), got {args.n_omega}")
+    grid = omega_grid(0.1, 10.0, args.n_omega)
+    check_work(STUDY_DESIGNS + (SENSITIVITY_DESIGNS if not args.no_sensitivity else 0), len(grid), samples,
+               max_memory=args.max_memory, max_work=args.max_work, what="study size")
+    from exopin.exceptions import DesignError
+    from exopin.paper.figures import all_figures
+
+    base = Common.paper_design_from_args(args, "reproduce")
+    try:
+        all_figures(base)
+    except DesignError as e:
+        given = ", ".join(f"--{k.replace('_', '-')} {v:g}" if not isinstance(v, bool) else f"--no-{k}"
+                          for k, v in Common.design_params(args).items())
+        raise DesignError(f"{given or 'design'}: the study varies this design and one of its cases is out of "
+                          f"range ({e}); give a value nearer the standard design") from None
+    cfg = StudyConfig(base=base, trajectory=Common.trajectory_from_args(args),
                       samples=check_samples(args.samples), omegas=omega_grid(0.1, 10.0, args.n_omega),
                       derivative=args.derivative, torque_metric=f"torque_{args.torque_stat}",
                       power_metric=f"power_{args.power_stat}", engine=args.engine)

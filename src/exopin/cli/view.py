@@ -53,16 +53,26 @@ def _check_options(args) -> None:
 
     from exopin.exceptions import DesignError, OutputError
     from exopin.cli import Common
+    from exopin.io import plan_outputs
 
     if args.serve and args.output is not None:
         raise OutputError("output: give either -o PAGE.html or --serve, not both")
     if not args.serve and args.output is None:
         raise OutputError("output: give -o PAGE.html to write a page, or --serve for the live viewer")
+    inputs = {"URDF": args.urdf, "trajectory": args.trajectory}
+    inputs.update({f"compare {c!r}": c for c in args.compare})
+    plan_outputs({"output": args.output}, inputs=inputs)
     Common.output_path(args.output, (".html", ".htm"), stdout=True)
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration >= 0):
         raise DesignError(f"duration: must be a finite number >= 0 s, got {args.duration!r}")
     if not (math.isfinite(args.start_timeout) and 0 < args.start_timeout <= 600):
         raise DesignError(f"start-timeout: must be a number in (0, 600] s, got {args.start_timeout!r}")
+    from exopin.exceptions import LimitError
+    from exopin.limits import MAX_PAGE_SAMPLES
+
+    if getattr(args, "samples", None) is not None and args.samples > MAX_PAGE_SAMPLES:
+        raise LimitError(f"samples: {args.samples} animation frames per design is above the limit of "
+                         f"{MAX_PAGE_SAMPLES} (a page of about {args.samples * 700 // 2**20} MB); give fewer --samples")
     if 1 + len(args.compare) > MAX_DESIGNS:
         raise DesignError(f"compare: at most {MAX_DESIGNS - 1} other designs, got {len(args.compare)}")
     if len(args.label) > 1 + len(args.compare):
