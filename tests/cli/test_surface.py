@@ -126,6 +126,9 @@ def test_dash_o_dash_writes_to_stdout(tmp_path, exopin_exe):
     ["map", "--x", "ratio=50,80", "--y", "thigh=0.4,0.5", "-o", "OUT.xlsx"],
     ["freeswing", "-o", "OUT.xlsx"],
     ["view", "--omega", "4", "-o", "OUT.xlsx"],
+    ["mjcf", "-o", "OUT.xlsx"],
+    ["explore", "-o", "OUT.xlsx"],
+    ["subject", "--subject-stature", "1.15", "--subject-mass", "21", "-o", "OUT.xlsx"],
 ])
 def test_unknown_extension_refused_naming_the_accepted(argv, tmp_path, capsys):
     args = [str(tmp_path / a) if a.startswith("OUT") else a for a in argv]
@@ -133,7 +136,7 @@ def test_unknown_extension_refused_naming_the_accepted(argv, tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "'.xlsx'" in err[0] and "accepted:" in err[0]
     accepted = err[0].split("accepted:")[1]
-    assert re.search(r"\.(csv|urdf|html)", accepted)
+    assert re.search(r"\.(csv|urdf|html|xml)", accepted)
     assert list(tmp_path.iterdir()) == []
 
 

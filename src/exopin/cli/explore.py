@@ -19,10 +19,12 @@ def add_parser(sub, common):
 
 
 def run(args) -> int:
+    from exopin.cli import Common
     from exopin.dynamics.trajectory import DEFAULT_SAMPLES
     from exopin.explorer.basis import LENGTHS
     from exopin.explorer.page import write_explorer
 
+    Common.output_path(args.output, (".html", ".htm"))
     path = write_explorer(args.output, lengths=tuple(args.lengths) if args.lengths else LENGTHS,
                           samples=DEFAULT_SAMPLES if args.samples is None else args.samples)
     print(f"wrote {path} ({path.stat().st_size / 1e6:.2f} MB)")

@@ -18,11 +18,10 @@ def add_parser(sub, common):
 
 def run(args) -> int:
     from exopin.cli import Common
-    from exopin.io import check_output_path
     from exopin.leg.mjcf import render_mjcf, write_mjcf
 
-    if args.output is not None:
-        check_output_path(args.output)
+    if Common.output_path(args.output, (".xml",), stdout=True) == "-":
+        args.output = None  # standard output
     design = Common.design_from_args(args)
     if args.output is not None:
         write_mjcf(design, args.output)

@@ -26,13 +26,13 @@ def run(args) -> int:
     import sys
 
     from exopin.exceptions import DesignError
-    from exopin.io import check_output_path, table_bytes, write_table
+    from exopin.io import table_bytes, write_table
     from exopin.leg.subject import Subject
 
     from exopin.cli import Common
 
-    if args.output is not None:
-        check_output_path(args.output)
+    if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
+        args.output = None  # standard output
     spec = Common.design_spec(args)["subject"]
     for k in ("stature", "mass"):
         if k not in spec:
