@@ -57,7 +57,7 @@ def select_for_gait(traj, *, catalog=None, layout=None, normative=None, body_mas
                     derivative: str = "analytic", make_legs: Callable | None = None,
                     progress: bool | None = False) -> pd.DataFrame:
     """Rank a catalog's combinations for one stride (module docstring); one row per combination."""
-    from tqdm.auto import tqdm
+    from tqdm.std import tqdm
 
     from exopin.actuators.catalog import Catalog, load_catalog
     from exopin.actuators.selection import Layout, pareto_mask

@@ -279,7 +279,7 @@ def gait_study(legs: GaitLegs, *, speeds=("free",), recorded=None, average: bool
         stride_time, cadence: override Hof scaling (s; steps/min).
         harmonics, hip_reference, assist, samples, derivative: see :mod:`exopin.gait.trajectory`.
     """
-    from tqdm.auto import tqdm
+    from tqdm.std import tqdm
 
     a = check_assist(assist)
     speeds = parse_speeds(speeds)
@@ -352,7 +352,7 @@ def vary_study(make_legs: Callable[[str, float], GaitLegs], param: str, values: 
 
     Returns one row per value x joint x kind: ``param, value, joint, kind`` and the summary metrics.
     """
-    from tqdm.auto import tqdm
+    from tqdm.std import tqdm
 
     r0 = study.results[0]
     g0 = study.normatives[0] if study.normatives else None
