@@ -88,3 +88,24 @@ def _backward_imports() -> list[str]:
 
 def test_folders_import_only_earlier_stages():
     assert _backward_imports() == []
+
+
+def _undocumented() -> list[str]:
+    """Module-level public functions and classes without a docstring (the CLI's add_parser/run excepted)."""
+    out = []
+    for path in sorted(SRC.rglob("*.py")):
+        rel = path.relative_to(SRC)
+        if rel.name.startswith("_") and rel.name != "__init__.py":
+            continue  # a private module
+        for node in ast.parse(path.read_text(encoding="utf-8")).body:
+            if not isinstance(node, (ast.FunctionDef, ast.ClassDef)) or node.name.startswith("_"):
+                continue
+            if rel.parts[0] == "cli" and node.name in ("add_parser", "run"):
+                continue
+            if not ast.get_docstring(node):
+                out.append(f"{rel}:{node.lineno} {node.name}")
+    return out
+
+
+def test_every_public_function_and_class_has_a_docstring():
+    assert _undocumented() == []

@@ -89,6 +89,7 @@ def run(args) -> int:
 
 
 def legs_nv(legs) -> int:
+    """Number of joints of the device's model (2: the paper's leg, 3: with the ankle)."""
     from exopin.leg.model import as_leg
 
     return as_leg(legs.exo).nv

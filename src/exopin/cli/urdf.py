@@ -31,6 +31,7 @@ def run(args) -> int:
 
 
 def common_design(args):
+    """The design of the shared design options (Common.design_from_args)."""
     from exopin.cli import Common
 
     return Common.design_from_args(args)

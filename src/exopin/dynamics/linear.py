@@ -159,6 +159,14 @@ def linear_modes(leg: LegModel | LegDesign | str | None = None, *, damping: bool
 
 
 def modes_from_matrices(M, K, B, *, scipy_linalg=None) -> LinearModes:
+    """Modes of ``M qdd + B qd + K q = 0`` from the matrices: ``det(K - omega^2 M) = 0`` and the damped state matrix.
+
+    The undamped frequencies and M-orthonormal shapes come from the generalised
+    eigenproblem ``K v = omega^2 M v``; the damped eigenvalues from
+    ``A = [[0, I], [-M^-1 K, -M^-1 B]]``, paired with the undamped modes (see
+    :class:`LinearModes` for the fields). ``scipy_linalg``: the ``scipy.linalg`` module
+    (imported here when None).
+    """
     if scipy_linalg is None:
         import scipy.linalg as scipy_linalg
     w2, shapes = scipy_linalg.eigh(K, M)

@@ -188,6 +188,7 @@ def _valley(y: np.ndarray) -> int | None:
 
 
 def fig10_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
+    """The claims of Sec. III that rest on the three actuators of Fig. 10, each tested on the figure's data."""
     w = d.result.omegas
     light, heavy = 0, 2
     out = []
@@ -231,6 +232,7 @@ def fig10_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
 
 
 def fig8_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
+    """The claims of Sec. III that rest on the mass cases of Fig. 8, each tested on the figure's data."""
     w = d.result.omegas
     half, std, double = 0, 1, 2
     out = []
@@ -285,6 +287,7 @@ def fig8_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
 
 
 def fig4_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
+    """The claims of Sec. III that rest on the friction cases of Fig. 4, each tested on the figure's data."""
     db = np.stack([np.stack([d.curve(i, "magnitude_db", j) for j in ("hip", "knee")])
                    for i in range(len(d.spec.cases))])  # (cases, joint, W)
     mean = db.mean(axis=2)
@@ -311,6 +314,7 @@ def fig4_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
 
 
 def fig5_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
+    """The claims of Sec. III that rest on the Je cases of Fig. 5, each tested on the figure's data."""
     w = d.result.omegas
     db = np.stack([np.stack([d.curve(i, "magnitude_db", j) for j in ("hip", "knee")]) for i in range(3)])
     low = w < 0.6
@@ -321,6 +325,7 @@ def fig5_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
 
 
 def fig7_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
+    """The claims of Sec. III that rest on the frequency of minimum magnitude torque against the factor R (Fig. 7), each tested on the figure's data."""
     r = np.asarray(d.spec.factors)
     out = []
 
@@ -378,6 +383,7 @@ def fig7_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
 
 
 def fig6_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
+    """The claims of Sec. III that rest on the link-length cases of Fig. 6, each tested on the figure's data."""
     db = {c.label: np.stack([d.curve(i, "magnitude_db", j) for j in ("hip", "knee")])
           for i, c in enumerate(d.spec.cases)}
     thigh = float(np.mean(np.abs(db["l1 = 2 lT"])) + np.mean(np.abs(db["l1 = lT/2"])))
@@ -394,6 +400,7 @@ def fig6_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
 
 
 def fig9_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
+    """The claims of Sec. III that rest on the gear ratios of Fig. 9, each tested on the figure's data."""
     w = d.result.omegas
     n = len(d.spec.cases)
     out = []
@@ -432,6 +439,7 @@ def fig9_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
 
 
 def general_claims(cfg: StudyConfig) -> list[Claim]:
+    """The claims of the Discussion that need no figure (e.g. mass alone does not move the natural frequency)."""
     base: LegDesign = cfg.base
     f = {s: natural_frequencies(load_model(base.scaled(mass=s).without_inertia())) for s in (0.5, 1.0, 2.0)}
     spread = max(float(np.max(np.abs(f[s] - f[1.0]) / f[1.0])) for s in f)
