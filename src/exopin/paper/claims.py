@@ -325,7 +325,8 @@ def fig5_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
 
 
 def fig7_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
-    """The claims of Sec. III that rest on the frequency of minimum magnitude torque against the factor R (Fig. 7), each tested on the figure's data."""
+    """The claims of Sec. III that rest on the frequency of minimum magnitude torque against the factor R
+    (Fig. 7), each tested on the figure's data."""
     r = np.asarray(d.spec.factors)
     out = []
 
