@@ -234,3 +234,11 @@ def test_urdf_with_the_child_stature_and_mass(tmp_path, capsys):
     assert not np.allclose(w, i)  # the body mass reached the walking moments
     code, _, err = run(capsys, "gait", str(urdf), *ARGS, "--ratio", "50", "-o", str(tmp_path / "v"))
     assert code == 1 and "URDF" in err and not (tmp_path / "v").exists()
+
+
+def test_no_progress_bar_without_a_terminal(tmp_path, capsys):
+    """Without -q and without a terminal (a log) the gait and --vary bars stay silent, as sweep's do."""
+    code, _, err = run(capsys, "gait", "--speed", "free", "--subject-stature", "1.15", "--subject-mass", "21",
+                       "--samples", "64", "--vary", "ratio=50,100", "-o", str(tmp_path / "g"))
+    assert code == 0, err
+    assert "it/s" not in err and "%|" not in err, err

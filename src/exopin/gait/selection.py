@@ -70,7 +70,8 @@ def select_for_gait(traj, *, catalog=None, layout=None, normative=None, body_mas
     cat = catalog if isinstance(catalog, Catalog) else load_catalog(catalog)
     lay = Layout() if layout is None else layout
     rows = []
-    for c in tqdm(cat.combinations(), desc="gait select", disable=progress is False, leave=False):
+    disable = (not progress) if progress is not None else None  # None: a bar only on a terminal
+    for c in tqdm(cat.combinations(), desc="gait select", disable=disable, leave=False):
         d = lay.design(c)
         if make_legs is None:
             exo, air = load_model(d), None

@@ -311,7 +311,8 @@ def gait_study(legs: GaitLegs, *, speeds=("free",), recorded=None, average: bool
             items.append((t, g, g.speed))
         source = "schwartz2008"
     results = []
-    for t, g, label in tqdm(items, desc="gait", disable=progress is False, leave=False):
+    disable = (not progress) if progress is not None else None  # None: a bar only on a terminal
+    for t, g, label in tqdm(items, desc="gait", disable=disable, leave=False):
         results.append(gait_torques(legs.exo, t, air_leg=legs.air, normative=g if body_mass is not None else None,
                                     body_mass=body_mass, assist=a, n=samples, derivative=derivative, speed=label))
     subject = {"stature": stature, "body_mass": body_mass, "leg_length": ell, "leg_length_source": ell_source}
@@ -357,7 +358,8 @@ def vary_study(make_legs: Callable[[str, float], GaitLegs], param: str, values: 
     r0 = study.results[0]
     g0 = study.normatives[0] if study.normatives else None
     rows = []
-    for v in tqdm(values, desc=f"vary {param}", disable=progress is False, leave=False):
+    disable = (not progress) if progress is not None else None  # None: a bar only on a terminal
+    for v in tqdm(values, desc=f"vary {param}", disable=disable, leave=False):
         legs = make_legs(param, v)
         res = gait_torques(legs.exo, r0.trajectory, air_leg=legs.air,
                            normative=g0 if r0.body_mass is not None else None, body_mass=r0.body_mass,
