@@ -158,3 +158,12 @@ def test_readme_python_block_runs(tmp_path, exopin_exe):
         r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, timeout=300,
                            env={**os.environ, "MPLBACKEND": "Agg"})
         assert r.returncode == 0, r.stderr.decode()
+
+
+def test_every_public_name_is_in_the_readme():
+    """Each name of ``exopin``'s public API is mentioned in the README."""
+    import exopin
+
+    text = README.read_text(encoding="utf-8")
+    missing = [n for n in exopin.__all__ if not n.startswith("_") and not re.search(rf"\b{re.escape(n)}\b", text)]
+    assert missing == []

@@ -116,6 +116,10 @@ def test_dash_o_dash_writes_to_stdout(tmp_path, exopin_exe):
     assert r.returncode == 0, r.stderr
     df = pd.read_csv(io.BytesIO(r.stdout))
     assert len(df) == 6 and list(df["design"].unique()) == ["exorobowalker"]
+    r = run_exopin(exopin_exe, "mjcf", "--ratio", "50", "-o", "-", cwd=tmp_path)
+    assert r.returncode == 0 and r.stdout.startswith(b"<?xml") and b"<mujoco" in r.stdout, r.stderr
+    r = run_exopin(exopin_exe, "subject", "--subject-stature", "1.15", "--subject-mass", "21", "-o", "-", cwd=tmp_path)
+    assert r.returncode == 0 and r.stdout.startswith(b"segment,"), r.stderr
     assert list(tmp_path.iterdir()) == []  # no file named '-'
 
 
