@@ -17,7 +17,7 @@ from exopin.leg.design import EXOROBOWALKER
 from exopin.paper import reproduce
 from exopin.paper.claims import COLUMNS, KNEE_MASS_RANGE, PAPER_QUOTES
 from exopin.paper.figures import FIG9_RATIOS, fig10, fig10_cases
-from exopin.paper.report import inline_html
+from exopin.paper.report import inline_html, math_html
 
 PAPER = Path("/work/shared/seeds/000_2ea34611eb38399e.txt")
 
@@ -115,7 +115,7 @@ def test_report_renders_the_columns(out, claims):
     for head in ("the paper (quoted)", "tolerance", "margin", "holds for m_knee 0.6 - 1.6 kg"):
         assert f"<th>{head}</th>" in page and head in md
     for row in claims.itertuples():
-        assert html.escape(row.paper_value) in page, row.id
+        assert math_html(html.escape(row.paper_value)) in page, row.id  # the LaTeX shown as symbols
         assert html.escape(row.tolerance) in page, row.id
 
 
@@ -195,3 +195,20 @@ def test_fig10_cases_defined_once():
     code = "\n".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
     assert "fig10_cases(" in code and "with_ratio(" not in code
     assert "N = 160" not in "\n".join("".join(c["source"]) for c in nb["cells"])
+
+
+def test_the_papers_latex_is_shown_as_symbols():
+    """The quotes carry the paper's LaTeX ($\\omega > 6$): the HTML shows ω, ω̂ and subscripts, no dollars."""
+    from exopin.paper.report import Block, to_html
+
+    assert inline_html(r"($\omega > 6$ rad/s)") == "(\u03c9 &gt; 6 rad/s)"
+    assert inline_html(r"below $\hat{\omega}_{1n}$, $\omega \sim \hat{\omega}_n$") == \
+        "below \u03c9\u0302<sub>1n</sub>, \u03c9 ~ \u03c9\u0302<sub>n</sub>"
+    assert inline_html("costs $5 and $6") == "costs $5 and $6"
+    page = to_html("t", [Block("table", pd.DataFrame({"the paper (quoted)": [r"“N = 30 ($N = 100R$)”"]}))])
+    assert "<td>“N = 30 (N = 100R)”</td>" in page and "$" not in page
+
+
+def test_report_page_has_no_latex(out):
+    page = (out / "report.html").read_text(encoding="utf-8")
+    assert "\\omega" not in page and "$N" not in page

@@ -86,7 +86,7 @@ def to_html(title: str, blocks: list[Block]) -> str:
                     if isinstance(v, bool):
                         cells.append(f'<td class="{"yes" if v else "no"}">{"yes" if v else "no"}</td>')
                     else:
-                        cells.append(f"<td>{e(_cell(v))}</td>")
+                        cells.append(f"<td>{math_html(e(_cell(v)))}</td>")
                 rows.append("<tr>" + "".join(cells) + "</tr>")
             out.append(f"<table><tr>{head}</tr>{''.join(rows)}</table>")
         elif b.kind == "markdown":
@@ -98,13 +98,32 @@ def to_html(title: str, blocks: list[Block]) -> str:
     return "\n".join(out) + "\n"
 
 
+_MATH = re.compile(r"\$(?!\d)([^$\n]+?)\$")  # not a price: $5
+_TEX = ((r"\hat{\omega}", "\u03c9\u0302"), (r"\omega", "\u03c9"), (r"\sim", "~"))
+_SUB = re.compile(r"_(?:\{([^{}]*)\}|(\w))")
+
+
+def math_html(text: str) -> str:
+    """The ``$...$`` of (escaped) ``text`` as plain HTML: ``$\\hat{\\omega}_{1n}$`` -> ω̂<sub>1n</sub>.
+
+    The paper's quotes carry the LaTeX of its text (``$\\omega > 6$``); a page shows the symbols.
+    """
+    def one(m: re.Match) -> str:
+        t = m.group(1)
+        for tex, sym in _TEX:
+            t = t.replace(tex, sym)
+        return _SUB.sub(lambda s: f"<sub>{s.group(1) if s.group(1) is not None else s.group(2)}</sub>", t)
+
+    return _MATH.sub(one, text)
+
+
 _EMPHASIS = re.compile(r"(?<![\w*])\*(?!\s)([^*]+?)(?<!\s)\*(?![\w*])")
 _CODE = re.compile(r"`([^`]+)`")
 
 
 def inline_html(text: str) -> str:
-    """Escape ``text`` and render the inline Markdown it may carry: ``*emphasis*`` and ```code```."""
-    out = html.escape(text)
+    """Escape ``text`` and render the inline Markdown it may carry: ``*emphasis*``, ```code``` and ``$math$``."""
+    out = math_html(html.escape(text))
     out = _CODE.sub(r"<code>\1</code>", out)
     return _EMPHASIS.sub(r"<em>\1</em>", out)
 
