@@ -28,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign
+from exopin.dynamics.trajectory import check_samples
 from exopin.exceptions import DesignError, ExopinWarning, ParameterError, TrajectoryError
 from exopin.analysis.metrics import METRICS
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES
@@ -141,7 +142,8 @@ def build_designs(base: LegDesign, param_x: str, xs: np.ndarray, param_y: str, y
 def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metric: str = "power_mean_abs",
                *, base: LegDesign = EXOROBOWALKER, fixed: Mapping[str, Any] | None = None, best: str = "min",
                trajectory=None, samples: int = DEFAULT_SAMPLES, derivative: str = "analytic",
-               engine: str = "regressor", db_reference=None, progress: bool | None = None) -> pd.DataFrame:
+               engine: str = "regressor", db_reference=None, progress: bool | None = None,
+               max_memory: float | None = None, max_work: float | None = None) -> pd.DataFrame:
     """One metric over a grid of two design parameters and the frequency.
 
     Args:
@@ -192,8 +194,13 @@ def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metr
         raise DesignError(f"map size: designs x frequencies must be at most {MAX_CELLS}, got "
                           f"{nx} x {ny} x {W} = {nx * ny * W}; use fewer values or frequencies")
     fixed = _check_fixed(fixed, param_x, param_y)
-    kw = dict(trajectory=trajectory, samples=samples, derivative=derivative, engine=engine,
-              progress=progress)
+    from exopin.limits import check_work, design_block
+
+    n = check_samples(samples)
+    check_work(nx * ny, W, n, max_memory=max_memory, max_work=max_work, what="map size")
+    block_size = min(DESIGN_BLOCK, design_block(n))
+    kw = dict(max_memory=max_memory, max_work=max_work, trajectory=trajectory, samples=samples,
+              derivative=derivative, engine=engine, progress=progress)
     if db_reference is not None:
         kw["db_reference"] = db_reference
     values = None
@@ -205,8 +212,8 @@ def design_map(param_x: str, values_x, param_y: str, values_y, omegas=None, metr
             apply_axes(base, {**fixed, param_x: float(x), param_y: float(y)})
         # designs are built block by block (a million LegDesign objects would not fit)
         designs = _iter_designs(base, param_x, xs, param_y, ys, fixed)
-        for start in range(0, nx * ny, DESIGN_BLOCK):
-            block = list(itertools.islice(designs, DESIGN_BLOCK))
+        for start in range(0, nx * ny, block_size):
+            block = list(itertools.islice(designs, block_size))
             res = evaluate(block, w, **kw)
             if values is None:
                 joints = res.joints

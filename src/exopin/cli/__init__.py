@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import importlib
 import math
-import re
 import sys
 import warnings
 
@@ -30,8 +29,6 @@ _UNIT_SCALE = {
     "s": {"s": 1.0},
     "": {},
 }
-_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:nan|inf|infinity))\s*(\S*)\s*$",
-                     re.IGNORECASE)
 
 
 def number(unit: str = "", *, integer: bool = False):
@@ -41,17 +38,18 @@ def number(unit: str = "", *, integer: bool = False):
     refused. The range is checked by the library (exit status 1).
     """
     def parse(text: str) -> float | int:
-        m = _NUMBER.match(text)
-        if not m:
-            kind = f" (optionally with a unit: {', '.join(_UNIT_SCALE[unit])})" if _UNIT_SCALE[unit] else ""
-            raise argparse.ArgumentTypeError(f"must be a {'whole ' if integer else ''}number{kind}, got {text!r}")
-        value, suffix = float(m.group(1)), m.group(2)
-        if suffix:
-            scales = _UNIT_SCALE[unit]
-            if suffix not in scales:
-                accepted = ", ".join(scales) if scales else "none (a plain number)"
-                raise argparse.ArgumentTypeError(f"unit {suffix!r} not accepted; units: {accepted}")
-            value *= scales[suffix]
+        from exopin.units import QuantityError, quantity
+
+        try:
+            value = quantity(text, _UNIT_SCALE[unit])
+        except QuantityError as e:
+            msg = str(e)
+            if msg.startswith("must be a number,") and _UNIT_SCALE[unit]:
+                msg = (f"must be a {'whole ' if integer else ''}number (optionally with a unit: "
+                       f"{', '.join(_UNIT_SCALE[unit])}), got {text!r}")
+            elif integer and msg.startswith("must be a number,"):
+                msg = f"must be a whole number, got {text!r}"
+            raise argparse.ArgumentTypeError(msg) from None
         if integer:
             if not math.isfinite(value) or value != int(value):
                 raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}")
@@ -169,6 +167,7 @@ class Common:
         g.add_argument("--inertia-scale", type=number(), help="multiply Je of hip and knee")
         g.add_argument("--no-friction", action="store_true", help="no joint friction (tau_f = 0)")
         g.add_argument("--no-inertia", action="store_true", help="no reflected inertia (Je = 0)")
+        Common.add_range_check(p)
         Common.add_exo_options(p)
 
     @staticmethod
@@ -250,6 +249,13 @@ class Common:
             return True
         spec = cls.design_spec(args)
         return bool(spec["subject"] or spec["exo"] or spec["leg"])
+
+    @staticmethod
+    def add_range_check(p: argparse.ArgumentParser) -> None:
+        """``--no-range-check``: accept foreign URDF values outside the human-scale ranges."""
+        p.add_argument("--no-range-check", action="store_true",
+                       help="accept URDF masses, lengths, inertias and friction outside the human-scale "
+                            "ranges (finiteness and size limits are still checked)")
 
     @staticmethod
     def design_params(args: argparse.Namespace) -> dict:
@@ -369,17 +375,43 @@ class Common:
         p.add_argument("-o", "--output", required=required, help=help)
 
     @staticmethod
+    def add_limits(p: argparse.ArgumentParser) -> None:
+        """``--max-memory`` and ``--max-work``: the limits of the work estimate (README, Reliability)."""
+        from exopin.limits import add_work_options
+
+        add_work_options(p)
+
+    @staticmethod
     def add_quiet(p: argparse.ArgumentParser) -> None:
         """``-q/--quiet``: no progress bar."""
         p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
 
 
-def build_parser(only: str | None = None) -> Parser:
+class _Listed(Exception):
+    """Raised by :class:`_ListOnly` once a command has named itself."""
+
+
+class _ListOnly:
+    """Stands for the subparsers while only the command list is wanted: records a command's
+    name, help and description, then stops its ``add_parser`` before its options (whose
+    choices may import numpy, pandas, ...)."""
+
+    def __init__(self, sub):
+        self.sub = sub
+
+    def add_parser(self, name, **kw):
+        self.sub.add_parser(name, help=kw.get("help"), description=kw.get("description"))
+        raise _Listed
+
+
+def build_parser(only: str | None = None, *, listing: bool = False) -> Parser:
     """The top-level parser with every available command.
 
     With ``only``, that command gets its full options and the others a bare entry,
     so a command does not pay for importing what the other commands' options need
     (the result of parsing a command line that starts with ``only`` is the same).
+    With ``listing`` (a command line that names no command: ``exopin --help``, a usage
+    error), every command is listed with its help but none gets its options.
     """
     from exopin import __version__
 
@@ -395,6 +427,12 @@ def build_parser(only: str | None = None) -> Parser:
             if e.name == f"{__name__}.{name}":
                 continue
             raise
+        if listing:
+            try:
+                mod.add_parser(_ListOnly(sub), Common)
+            except _Listed:
+                pass
+            continue
         if only is not None and name != only:
             sub.add_parser(name)
             continue
@@ -424,7 +462,7 @@ def available_commands() -> list[str]:
 
 def command_list() -> str:
     """Usage and every command with its one-line help (what bare ``exopin`` prints)."""
-    parser = build_parser()
+    parser = build_parser(listing=True)  # the help lines only: no command's options
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     helps = {a.dest: (a.help or "") for a in sub._choices_actions}
     width = max(len(n) for n in sub.choices)
@@ -467,6 +505,17 @@ def short_usage(cmd: argparse.ArgumentParser) -> str:
     return "usage: " + " ".join(words)
 
 
+def _is_number(word: str) -> bool:
+    """True if ``word`` reads as a number (with or without a unit)."""
+    from exopin.units import QuantityError, split_quantity
+
+    try:
+        split_quantity(word)
+    except QuantityError:
+        return False
+    return True
+
+
 def _unknown_arguments(parser: Parser, args: argparse.Namespace, extras: list[str]) -> int:
     """Report arguments no option took, on one line: name the command, suggest the nearest option,
     and show its usage."""
@@ -480,7 +529,7 @@ def _unknown_arguments(parser: Parser, args: argparse.Namespace, extras: list[st
         msg = f"exopin {args.command}: unknown option {opt}{hint}"
     else:
         hint = ""
-        if _NUMBER.match(word):
+        if _is_number(word):
             hint = " (several values are one comma-separated list, e.g. --omega 1,4,8)"
         msg = f"exopin {args.command}: unexpected argument {word!r}{hint}"
     sys.stderr.write(f"{msg}; {short_usage(cmd)} (exopin {args.command} -h lists the options)\n")
@@ -521,6 +570,45 @@ def _catch_sigterm():
     return signal.signal(signal.SIGTERM, _on_sigterm)
 
 
+class _ClosedStream:
+    """Stands in for a standard stream that was closed at start-up (``exopin sweep >&-``):
+    writing to it is an input error (exit 1, one line on stderr), not an AttributeError."""
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def write(self, text: str) -> int:
+        from exopin.exceptions import OutputError
+
+        raise OutputError(f"output: standard {self.name} is closed; give -o FILE")
+
+    def flush(self) -> None:
+        pass
+
+    def isatty(self) -> bool:
+        return False
+
+    def fileno(self) -> int:
+        import io
+
+        raise io.UnsupportedOperation("closed standard stream")
+
+
+def _guard_streams() -> None:
+    if sys.stdout is None:
+        sys.stdout = _ClosedStream("output")
+    if sys.stderr is None:  # nowhere to report to: messages are dropped, the exit status still says
+        sys.stderr = _DroppedStream()
+
+
+class _DroppedStream(_ClosedStream):
+    def __init__(self):
+        super().__init__("error")
+
+    def write(self, text: str) -> int:
+        return len(text)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``exopin`` command.
 
@@ -529,6 +617,7 @@ def main(argv: list[str] | None = None) -> int:
     same cleanup as an error (no partial file, no temp file).
     """
     _SHOWN.clear()
+    _guard_streams()
     warnings.showwarning = _one_line_warning
     warnings.simplefilter("always", ExopinWarning)
     words = sys.argv[1:] if argv is None else list(argv)
@@ -541,7 +630,8 @@ def main(argv: list[str] | None = None) -> int:
         sys.stderr.write(f"exopin: error: argument COMMAND: invalid choice: {words[0]!r}{hint}; commands: "
                          f"{', '.join(available_commands())}\n")
         return 2
-    parser = build_parser(only=_command_of(words))
+    only = _command_of(words)
+    parser = build_parser(only=only, listing=only is None)
     typo = _first_unknown_option(parser, words)
     if typo is not None:  # before argparse's own checks (a missing -o would hide the typo)
         return _unknown_arguments(parser, argparse.Namespace(command=words[0]), [typo])
@@ -553,6 +643,9 @@ def main(argv: list[str] | None = None) -> int:
         return _unknown_arguments(parser, args, extras)
     args.argv = list(words)
     previous = _catch_sigterm()
+    from exopin.leg import ranges
+
+    ranges.CHECK_RANGES = not getattr(args, "no_range_check", False)
     try:
         return int(args._run(args) or 0)
     except ExopinError as e:
@@ -565,7 +658,15 @@ def main(argv: list[str] | None = None) -> int:
         return 143 if term else 130
     except BrokenPipeError:
         return 1
+    except MemoryError:
+        print(f"exopin {args.command}: error: out of memory; use fewer samples, designs or frequencies "
+              "(the README's 'Reliability and limits' lists the limits)", file=sys.stderr)
+        return 1
+    except RecursionError:
+        print(f"exopin {args.command}: error: the input is nested too deeply", file=sys.stderr)
+        return 1
     finally:
+        ranges.CHECK_RANGES = True
         if previous is not None:
             import signal
 

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 
 def add_parser(sub, common):
-    from exopin.actuators.selection import AGGREGATES, DEFAULT_N_OMEGA, JOINT_CHOICES, OBJECTIVES
-
     p = sub.add_parser(
         "select", help="rank catalog motor x gear x ratio combinations over a frequency band",
         description="Sweep every motor x gear x ratio of an actuator catalog over a band of leg "
                     "frequencies, check peak torque, RMS torque and speed against each actuator, rank "
                     "the feasible ones by an objective, and write the ranking (CSV) and a Pareto plot "
                     "(objective vs actuator mass).")
+    # what the options need, imported only once the command is being built in full
+    from exopin.actuators.selection import AGGREGATES, DEFAULT_N_OMEGA, JOINT_CHOICES, OBJECTIVES
     p.add_argument("--catalog", action="append", metavar="TOML",
                    help="catalog file (repeatable; 'builtin' is the shipped catalog, the default)")
     p.add_argument("--list", action="store_true", help="print the catalog's motors and gears and exit")
@@ -57,7 +57,7 @@ def run(args) -> int:
     from exopin.actuators.catalog import load_catalog
     from exopin.leg.design import EXOROBOWALKER
     from exopin.exceptions import DesignError
-    from exopin.io import check_output_path
+    from exopin.io import plan_outputs
     from exopin.actuators.selection import Layout, parse_band, select
     from exopin.cli import Common
 
@@ -78,9 +78,10 @@ def run(args) -> int:
         raise DesignError(f"top: must be a whole number >= 1, got {args.top}")
 
     csv = Common.output_path(args.output, (".csv",))
-    plot = None if args.no_plot else check_output_path(args.plot or csv.with_suffix(".png"), param="plot")
-    if plot is not None and Path(plot).resolve() == Path(csv).resolve():
-        raise DesignError("plot: must differ from the CSV output")
+    plot = None if args.no_plot else (args.plot or str(Path(csv).with_suffix(".png")))
+    catalogs = {f"catalog {c!r}": c for c in (args.catalog or []) if c != "builtin"}
+    planned = plan_outputs({"output": csv, "plot": plot}, inputs=catalogs)
+    csv, plot = planned["output"], planned.get("plot")
     base = EXOROBOWALKER.with_lengths(thigh=args.thigh, shank=args.shank)
     layout = Layout(base, knee_factor=args.knee_factor, knee_payload=args.knee_payload,
                     ankle_factor=args.ankle_factor, ankle_payload=args.ankle_payload)

@@ -26,13 +26,15 @@ def run(args) -> int:
     import sys
 
     from exopin.exceptions import DesignError
-    from exopin.io import table_bytes, write_table
+    from exopin.io import plan_outputs, table_bytes, write_table
     from exopin.leg.subject import Subject
 
     from exopin.cli import Common
 
     if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
         args.output = None  # standard output
+    plan_outputs({"output": args.output}, inputs={"design": getattr(args, "design", None),
+                                                  "table": getattr(args, "table", None)})
     spec = Common.design_spec(args)["subject"]
     for k in ("stature", "mass"):
         if k not in spec:

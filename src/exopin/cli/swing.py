@@ -17,11 +17,12 @@ def add_parser(sub, common):
 def run(args) -> int:
     import sys
 
-    from exopin.io import table_bytes, write_table
+    from exopin.io import plan_outputs, table_bytes, write_table
     from exopin.analysis.sweep import swing_frame
 
     from exopin.cli import Common
 
+    plan_outputs({"output": args.output}, inputs={"URDF": args.urdf, "trajectory": args.trajectory})
     if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
         args.output = None
     leg = Common.leg_from_args(args)

@@ -19,18 +19,20 @@ from pathlib import Path
 import pandas as pd
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign
-from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_bytes
+from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_bytes, verify_digest
 from exopin.dynamics.trajectory import PaperSwing
 from exopin.leg.urdf import render_urdf
 from exopin.paper import report as rp
 from exopin.paper.claims import KNEE_MASS_RANGE, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
 from exopin.paper.figures import all_figures, fig8, fig10
-from exopin.paper.plot import FIG7_REFERENCE_BAND, draw, figure_bytes
+from exopin.paper.plot import FIG7_REFERENCE_BAND, draw, figure_bytes, render, render_pool, stop_pool
 from exopin.paper.provenance import provenance
 from exopin.progress import Stages
 from exopin.paper.study import FigureData, StudyConfig, compute_figure, frequencies_table, study_markers
 
 MANIFEST = ".exopin-manifest.json"
+MIN_OMEGAS = 5
+"""Fewest frequencies of the study grid: minima and bands need neighbours."""
 SENSITIVITY_MASSES = (0.5, 1.0, 1.5, 2.0)
 SENSITIVITY_PHASES = (0.0, 90.0, 180.0, 270.0)
 HEADLINE_IDS = ("fig10-power-max-hip", "fig10-power-max-knee", "fig10-torque-max-hip", "fig10-torque-max-knee",
@@ -81,15 +83,84 @@ def sensitivity_phase(cfg: StudyConfig, phases=SENSITIVITY_PHASES) -> pd.DataFra
 
 def _manifest(folder: Path) -> dict:
     try:
-        return json.loads((folder / MANIFEST).read_text())
+        data = json.loads((folder / MANIFEST).read_text())
     except (OSError, ValueError):
         return {}
+    if not isinstance(data, dict):
+        return {}
+    return {k: v for k, v in data.items() if isinstance(v, dict)}  # an older manifest (bare digests) is redone
+
+
+def planned_files(folder: Path, cfg: StudyConfig, *, sensitivity: bool = True,
+                  freeswing: bool = False) -> list[Path]:
+    """Every file :func:`reproduce` writes into ``folder`` (checked before any work)."""
+    specs = all_figures(cfg.base)
+    names = [f"{spec.key}.{x}" for spec in specs for x in ("csv", "png", "svg")]
+    names += ["claims.csv", "frequencies.csv", "report.md", "report.html", MANIFEST]
+    if sensitivity:
+        names += ["sensitivity_masses.csv", "sensitivity_phase.csv"]
+    if freeswing:
+        names += ["freeswing.png", "freeswing_trends.csv"]
+    cases = {case.design.name for spec in specs for case in (spec.cases if spec.kind == "curves" else ())}
+    return [folder / n for n in names] + [folder / "urdf" / f"{c}.urdf" for c in sorted(cases)]
+
+
+def check_planned(folder: Path, cfg: StudyConfig, *, sensitivity: bool = True, freeswing: bool = False) -> None:
+    """Refuse before any work if an output of :func:`reproduce` cannot be written (a folder in its
+    place, ``urdf`` being a file, a name too long)."""
+    from exopin.exceptions import OutputError
+    from exopin.io import check_output_path
+
+    urdf_dir = folder / "urdf"
+    if urdf_dir.exists() and not urdf_dir.is_dir():
+        raise OutputError(f"outdir: {str(urdf_dir)!r} is a file, expected the folder of the case URDFs")
+    for path in planned_files(folder, cfg, sensitivity=sensitivity, freeswing=freeswing):
+        if path.parent == urdf_dir and not urdf_dir.exists():
+            continue
+        check_output_path(path, param="outdir")
+
+
+def _verified(entry: object, digest: str, *paths: Path) -> bool:
+    """True if a figure's manifest entry is for ``digest`` and records each of ``paths`` with its current
+    size and hash (a missing, truncated or changed figure is redrawn)."""
+    if not isinstance(entry, dict) or entry.get("data") != digest:
+        return False
+    files = entry.get("files", {})
+    return isinstance(files, dict) and all(verify_digest(p, files.get(p.name)) for p in paths)
+
+
+class _Done:
+    """An already computed result with the interface of a future."""
+
+    def __init__(self, value):
+        self.value = value
+
+    def result(self):
+        return self.value
+
+    def done(self) -> bool:
+        return True
+
+
+def _submit(pool, fn, *args):
+    return _Done(fn(*args)) if pool is None else pool.submit(fn, *args)
+
+
+def freeswing_job(base: LegDesign, progress=False, verbose: bool = False) -> tuple[str, dict[str, bytes], bytes]:
+    """The free-swing section of the report: ``(markdown, {csv name: bytes}, png bytes)``
+    (a job for a worker process: only bytes travel back)."""
+    from exopin.paper.freeswing import freeswing_report_section
+
+    section = freeswing_report_section(base=base, transparency=False, progress=progress, verbose=verbose)
+    png = figure_bytes(section.figure, "png")
+    tables = {f"freeswing_{name}.csv": table_bytes(df, allow_nan=True) for name, df in section.tables.items()}
+    return section.markdown, tables, png
 
 
 def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER, config: StudyConfig | None = None,
               sensitivity: bool = True, freeswing: bool = False,
               progress: bool | None = None, verbose: bool = False,
-              command: str | None = None) -> dict[str, Path]:
+              command: str | None = None, workers: int | None = None) -> dict[str, Path]:
     """Regenerate the paper's Figs. 4-10, their CSVs, the claims table and the report.
 
     Args:
@@ -103,38 +174,86 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         progress: progress bars (None: only on a terminal).
         verbose: without a terminal, one line per stage on stderr.
         command: the command line to record in the report's provenance.
+        workers: processes that render the figures and compute the free-swing section while
+            this one computes the study (None: the CPUs this process may use; 1: all here).
+            The files are the same bytes whatever the number.
 
     Returns:
         Output name -> path.
     """
+    cfg = config or StudyConfig(base=base)
+    if not isinstance(cfg, StudyConfig):
+        from exopin.exceptions import ParameterError
+
+        raise ParameterError(f"config: must be a StudyConfig, got {type(cfg).__name__}")
+    if len(cfg.omegas) < MIN_OMEGAS:
+        from exopin.exceptions import ParameterError
+
+        raise ParameterError(f"config.omegas: needs at least {MIN_OMEGAS} frequencies, got {len(cfg.omegas)}")
+    from exopin.exceptions import DesignError
+
+    try:
+        all_figures(cfg.base)
+    except DesignError as e:
+        raise DesignError(f"design: the study varies the given design and one of its cases is out of range "
+                          f"({e}); give a value nearer the standard design") from None
+    folder = check_output_dir(outdir, create=False)
+    if folder.exists():
+        check_planned(folder, cfg, sensitivity=sensitivity, freeswing=freeswing)
     folder = check_output_dir(outdir)
     remove_stale_temps(folder)
-    cfg = config or StudyConfig(base=base)
+    pool = render_pool(workers)
+    try:
+        paths = _reproduce(folder, cfg, sensitivity, freeswing, progress, verbose, command, pool)
+    except BaseException:
+        stop_pool(pool, kill=True)  # interrupted or failed: no worker outlives the run
+        raise
+    stop_pool(pool, kill=False)
+    return paths
+
+
+def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: bool, progress, verbose: bool,
+               command: str | None, pool) -> dict[str, Path]:
     manifest = _manifest(folder)
     paths: dict[str, Path] = {}
+    # the free swing (the longest job) starts first, in a worker, while the study is computed here
+    swing_job = _submit(pool, freeswing_job, cfg.base) if freeswing and pool is not None else None
     specs = all_figures(cfg.base)
     markers = study_markers(cfg)
     figures: dict[int, FigureData] = {}
     bar = Stages(len(specs) + 3 + (2 if sensitivity else 0) + (1 if freeswing else 0), "reproduce",
                  progress=progress, verbose=verbose)
+    pending: list = []
+
+    def flush(block: bool) -> None:
+        """Write the rendered figures, in figure order, as far as they are done."""
+        while pending and (block or pending[0][3] is None or pending[0][3].done()):
+            spec, digest, csv, job, entry = pending.pop(0)
+            if job is not None:
+                entry = {"data": digest, "files": {}}
+                for fmt, raw in zip(("png", "svg"), job.result()):
+                    path = folder / f"{spec.key}.{fmt}"
+                    atomic_write(path, raw)
+                    entry["files"][path.name] = {"size": len(raw), "sha256": hashlib.sha256(raw).hexdigest()}
+            _write_if_changed(folder / f"{spec.key}.csv", csv)
+            manifest[spec.key] = entry
+            atomic_write(folder / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+            bar.update(spec.key)
+
     for spec in specs:
         data = compute_figure(spec, cfg, markers)
         figures[spec.number] = data
-        csv = table_bytes(data.frame())
+        csv = table_bytes(data.frame(), allow_nan=True)
         # the plot depends on the panel statistics and the markers too, not only on the CSV
         plotted = f"{cfg.torque_metric}|{cfg.power_metric}|{markers.tolist()!r}".encode()
         digest = hashlib.sha256(csv + b"\0" + plotted).hexdigest()
         csv_path, png_path, svg_path = (folder / f"{spec.key}.{x}" for x in ("csv", "png", "svg"))
-        done = manifest.get(spec.key) == digest and png_path.is_file() and svg_path.is_file()
-        if not done:
-            fig = draw(data, cfg)
-            atomic_write(png_path, figure_bytes(fig, "png"))
-            atomic_write(svg_path, figure_bytes(fig, "svg"))
-        _write_if_changed(csv_path, csv)
-        manifest[spec.key] = digest
-        atomic_write(folder / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+        entry = manifest.get(spec.key)
+        done = _verified(entry, digest, png_path, svg_path)
+        job = None if done else _submit(pool, render, data, cfg)
+        pending.append((spec, digest, csv, job, entry))
         paths.update({f"{spec.key}.csv": csv_path, f"{spec.key}.png": png_path, f"{spec.key}.svg": svg_path})
-        bar.update(spec.key)
+        flush(block=False)
 
     urdf_dir = folder / "urdf"
     urdf_dir.mkdir(exist_ok=True)
@@ -143,6 +262,7 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         for case in spec.cases if spec.kind == "curves" else ():
             _write_if_changed(urdf_dir / f"{case.design.name}.urdf", render_urdf(case.design).encode())
     bar.update("case URDFs")
+    flush(block=False)
 
     claims = claims_table(figures, cfg, mass_range=KNEE_MASS_RANGE if sensitivity else None)
     freqs = frequencies_table(cfg)
@@ -154,19 +274,18 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         tables["sensitivity_phase.csv"] = sensitivity_phase(cfg)
         bar.update("phase sensitivity")
     for name, df in tables.items():
-        _write_if_changed(folder / name, table_bytes(df))
+        _write_if_changed(folder / name, table_bytes(df, allow_nan=True))
         paths[name] = folder / name
+
+    flush(block=True)  # the figures the workers were still rendering
 
     title, blocks = report_blocks(cfg, figures, tables)
     if freeswing:
-        from exopin.paper.freeswing import freeswing_report_section
-
-        section = freeswing_report_section(base=cfg.base, transparency=False, progress=progress,
-                                           verbose=verbose)
-        _write_if_changed(folder / "freeswing.png", figure_bytes(section.figure, "png"))
-        for name, df in section.tables.items():
-            _write_if_changed(folder / f"freeswing_{name}.csv", table_bytes(df))
-        blocks += [rp.Block("markdown", section.markdown),
+        markdown, swing_tables, png = (swing_job or _Done(freeswing_job(cfg.base, progress, verbose))).result()
+        _write_if_changed(folder / "freeswing.png", png)
+        for name, data in swing_tables.items():
+            _write_if_changed(folder / name, data)
+        blocks += [rp.Block("markdown", markdown),
                    rp.Block("figure", "freeswing.png", caption="Simulated vs linearised natural frequencies "
                                                               "of the unpowered leg (Figs. 5 and 7 trends).")]
         paths["freeswing.png"] = folder / "freeswing.png"

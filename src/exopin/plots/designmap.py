@@ -130,5 +130,20 @@ def plot_design_map(df: pd.DataFrame, path, *, omegas=None, x: str | None = None
     fmt = p.suffix.lower().lstrip(".")
     if fmt not in style.FORMATS:
         raise OutputError(f"plot: must end in .png or .svg, got {str(path)!r}")
+    return Path(atomic_write(p, design_map_figure_bytes(df, fmt, omegas=omegas, x=x, y=y, metric=metric,
+                                                        title=title)))
+
+
+def design_map_figure_bytes(df: pd.DataFrame, fmt: str = "png", *, omegas=None, x: str | None = None,
+                            y: str | None = None, metric: str | None = None, title: str | None = None) -> bytes:
+    """:func:`draw_design_map` rendered to PNG or SVG bytes (deterministic), for a command that
+    renders all its outputs before it writes the first."""
+    if fmt not in style.FORMATS:
+        raise OutputError(f"plot: format must be png or svg, got {fmt!r}")
+    import matplotlib.pyplot as plt
+
     fig = draw_design_map(df, omegas=omegas, x=x, y=y, metric=metric, title=title)
-    return Path(atomic_write(p, style.figure_bytes(fig, fmt, dpi=110, **MAP_STYLE)))
+    try:
+        return style.figure_bytes(fig, fmt, dpi=110, **MAP_STYLE)
+    finally:
+        plt.close(fig)
