@@ -116,6 +116,10 @@ def test_dash_o_dash_writes_to_stdout(tmp_path, exopin_exe):
     assert r.returncode == 0, r.stderr
     df = pd.read_csv(io.BytesIO(r.stdout))
     assert len(df) == 6 and list(df["design"].unique()) == ["exorobowalker"]
+    r = run_exopin(exopin_exe, "mjcf", "--ratio", "50", "-o", "-", cwd=tmp_path)
+    assert r.returncode == 0 and r.stdout.startswith(b"<?xml") and b"<mujoco" in r.stdout, r.stderr
+    r = run_exopin(exopin_exe, "subject", "--subject-stature", "1.15", "--subject-mass", "21", "-o", "-", cwd=tmp_path)
+    assert r.returncode == 0 and r.stdout.startswith(b"segment,"), r.stderr
     assert list(tmp_path.iterdir()) == []  # no file named '-'
 
 
@@ -126,6 +130,9 @@ def test_dash_o_dash_writes_to_stdout(tmp_path, exopin_exe):
     ["map", "--x", "ratio=50,80", "--y", "thigh=0.4,0.5", "-o", "OUT.xlsx"],
     ["freeswing", "-o", "OUT.xlsx"],
     ["view", "--omega", "4", "-o", "OUT.xlsx"],
+    ["mjcf", "-o", "OUT.xlsx"],
+    ["explore", "-o", "OUT.xlsx"],
+    ["subject", "--subject-stature", "1.15", "--subject-mass", "21", "-o", "OUT.xlsx"],
 ])
 def test_unknown_extension_refused_naming_the_accepted(argv, tmp_path, capsys):
     args = [str(tmp_path / a) if a.startswith("OUT") else a for a in argv]
@@ -133,7 +140,7 @@ def test_unknown_extension_refused_naming_the_accepted(argv, tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "'.xlsx'" in err[0] and "accepted:" in err[0]
     accepted = err[0].split("accepted:")[1]
-    assert re.search(r"\.(csv|urdf|html)", accepted)
+    assert re.search(r"\.(csv|urdf|html|xml)", accepted)
     assert list(tmp_path.iterdir()) == []
 
 

@@ -21,6 +21,8 @@ def run(args) -> int:
     from exopin.io import plan_outputs
     from exopin.leg.mjcf import render_mjcf, write_mjcf
 
+    if Common.output_path(args.output, (".xml",), stdout=True) == "-":
+        args.output = None  # standard output
     plan_outputs({"output": args.output}, inputs={"design": getattr(args, "design", None)})
     design = Common.design_from_args(args)
     if args.output is not None:

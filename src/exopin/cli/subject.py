@@ -31,6 +31,8 @@ def run(args) -> int:
 
     from exopin.cli import Common
 
+    if Common.output_path(args.output, Common.TABLE_SUFFIXES, stdout=True) == "-":
+        args.output = None  # standard output
     plan_outputs({"output": args.output}, inputs={"design": getattr(args, "design", None),
                                                   "table": getattr(args, "table", None)})
     spec = Common.design_spec(args)["subject"]
