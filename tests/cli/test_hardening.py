@@ -193,7 +193,8 @@ def test_sigkill_leftovers_are_cleaned_by_the_next_run(tmp_path):
         proc.send_signal(signal.SIGKILL)
         proc.wait()
     (out / f"{TMP_PREFIX}{proc.pid}-left.urdf").write_bytes(b"partial")  # as a kill mid-write leaves it
-    rerun = subprocess.run([EXE, "variants", "--ratio", "50", "-q", "-o", str(out)], capture_output=True)
+    # another grid into the same folder: --force replaces the killed run's variants
+    rerun = subprocess.run([EXE, "variants", "--ratio", "50", "-q", "--force", "-o", str(out)], capture_output=True)
     assert rerun.returncode == 0, rerun.stderr
     assert not [p for p in out.iterdir() if p.name.startswith(TMP_PREFIX)]
 

@@ -274,7 +274,9 @@ def test_reproduce_verbose_prints_one_line_per_stage(tmp_path):
     lines = r.stderr.decode().splitlines()  # not a terminal: no bar, one line per stage
     n = len(lines)
     assert lines == [ln for ln in lines if ln.startswith("reproduce: ")]
-    assert lines[0] == f"reproduce: 1/{n} fig4" and lines[-1] == f"reproduce: {n}/{n} report", lines
+    assert [ln.split(" ", 1)[1].split(" ", 1)[0] for ln in lines] == [f"{i}/{n}" for i in range(1, n + 1)]
+    stages = [ln.split(" ", 2)[2] for ln in lines]
+    assert {f"fig{k}" for k in range(4, 11)} <= set(stages) and stages[-1] == "report", lines
     quiet = subprocess.run([sys.executable, "-m", "exopin", "reproduce", "--no-sensitivity", "--n-omega", "20",
                             "-o", str(tmp_path / "out")], capture_output=True, timeout=600)
     assert quiet.returncode == 0 and quiet.stderr == b""  # without -v and a terminal: nothing

@@ -344,7 +344,7 @@ def simulate_batch(legs: Sequence[LegModel | LegDesign | str | None], q0s, qd0s=
 
 def _integrate(legs, q0, qd0, duration, dt, coulomb, viscous, rtol, atol, max_events, progress):
     from scipy.optimize import brentq
-    from tqdm.auto import tqdm
+    from tqdm.std import tqdm  # text bars: no ipywidgets needed in a notebook
 
     T = _tableau()
     A, B, E3, E5, D = T["A"], T["B"], T["E3"], T["E5"], T["D"]
