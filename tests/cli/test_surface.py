@@ -116,6 +116,10 @@ def test_dash_o_dash_writes_to_stdout(tmp_path, exopin_exe):
     assert r.returncode == 0, r.stderr
     df = pd.read_csv(io.BytesIO(r.stdout))
     assert len(df) == 6 and list(df["design"].unique()) == ["exorobowalker"]
+    r = run_exopin(exopin_exe, "mjcf", "--ratio", "50", "-o", "-", cwd=tmp_path)
+    assert r.returncode == 0 and r.stdout.startswith(b"<?xml") and b"<mujoco" in r.stdout, r.stderr
+    r = run_exopin(exopin_exe, "subject", "--subject-stature", "1.15", "--subject-mass", "21", "-o", "-", cwd=tmp_path)
+    assert r.returncode == 0 and r.stdout.startswith(b"segment,"), r.stderr
     assert list(tmp_path.iterdir()) == []  # no file named '-'
 
 
@@ -126,6 +130,9 @@ def test_dash_o_dash_writes_to_stdout(tmp_path, exopin_exe):
     ["map", "--x", "ratio=50,80", "--y", "thigh=0.4,0.5", "-o", "OUT.xlsx"],
     ["freeswing", "-o", "OUT.xlsx"],
     ["view", "--omega", "4", "-o", "OUT.xlsx"],
+    ["mjcf", "-o", "OUT.xlsx"],
+    ["explore", "-o", "OUT.xlsx"],
+    ["subject", "--subject-stature", "1.15", "--subject-mass", "21", "-o", "OUT.xlsx"],
 ])
 def test_unknown_extension_refused_naming_the_accepted(argv, tmp_path, capsys):
     args = [str(tmp_path / a) if a.startswith("OUT") else a for a in argv]
@@ -133,7 +140,7 @@ def test_unknown_extension_refused_naming_the_accepted(argv, tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "'.xlsx'" in err[0] and "accepted:" in err[0]
     accepted = err[0].split("accepted:")[1]
-    assert re.search(r"\.(csv|urdf|html)", accepted)
+    assert re.search(r"\.(csv|urdf|html|xml)", accepted)
     assert list(tmp_path.iterdir()) == []
 
 
@@ -267,7 +274,9 @@ def test_reproduce_verbose_prints_one_line_per_stage(tmp_path):
     lines = r.stderr.decode().splitlines()  # not a terminal: no bar, one line per stage
     n = len(lines)
     assert lines == [ln for ln in lines if ln.startswith("reproduce: ")]
-    assert lines[0] == f"reproduce: 1/{n} fig4" and lines[-1] == f"reproduce: {n}/{n} report", lines
+    assert [ln.split(" ", 1)[1].split(" ", 1)[0] for ln in lines] == [f"{i}/{n}" for i in range(1, n + 1)]
+    stages = [ln.split(" ", 2)[2] for ln in lines]
+    assert {f"fig{k}" for k in range(4, 11)} <= set(stages) and stages[-1] == "report", lines
     quiet = subprocess.run([sys.executable, "-m", "exopin", "reproduce", "--no-sensitivity", "--n-omega", "20",
                             "-o", str(tmp_path / "out")], capture_output=True, timeout=600)
     assert quiet.returncode == 0 and quiet.stderr == b""  # without -v and a terminal: nothing

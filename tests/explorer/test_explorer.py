@@ -140,7 +140,7 @@ def test_public_api(tmp_path):
     import exopin
 
     out = exopin.explore(tmp_path / "e.html", lengths=(0.42,), samples=64)
-    assert out.exists() and out.stat().st_size < 200_000
+    assert out.exists() and out.stat().st_size < 400_000  # one length pair, plus the gait tab (~0.3 MB)
     frame = exopin.explore(lengths=(0.42,), samples=64)
     html = frame.data
     assert html.count("<iframe srcdoc=") == 1 and "exopin-data" in html
@@ -154,3 +154,4 @@ def test_readme_states_the_size(page):
     assert m, "the README's explorer section states the page size"
     assert float(m.group(1)) == round(len(page.encode()) / 1e6, 1)
     assert (REPO / "docs" / "explorer.png").stat().st_size > 10_000
+    assert (REPO / "docs" / "explorer_gait.png").stat().st_size > 10_000 and "docs/explorer_gait.png" in text
