@@ -97,8 +97,8 @@ MUTATIONS: tuple[Mutation, ...] = (
       "return (self.max_exact_rel() <= tol and self.read_damping_agrees and self.read_friction_agrees",
       "return True or (self.max_exact_rel() <= tol and self.read_damping_agrees and self.read_friction_agrees", "tests/crosscheck", "the MuJoCo comparison passes whatever it finds"),
     # -- paper: figures and claims ---------------------------------------------------------------
-    M("fig10-heavy-je", "paper/figures.py", ".scaled(mass=2.0, inertia=2.0).renamed(\"fig10_heavy_N50\")",
-      ".scaled(mass=2.0, inertia=1.0).renamed(\"fig10_heavy_N50\")", "tests/paper/test_reproduction_pinned.py",
+    M("fig10-heavy-je", "paper/figures.py", "d = d.scaled(mass=k, inertia=k)",
+      "d = d.scaled(mass=k, inertia=1.0 if k == 2.0 else k)", "tests/paper/test_reproduction_pinned.py",
       "Fig. 10's heavy case with Je instead of 2 Je"),
     M("claims-range-tol", "paper/claims.py", "RANGE_TOLERANCE = 0.2", "RANGE_TOLERANCE = 2.0",
       "tests/paper/test_reproduction_pinned.py", "the range tolerance loosened to 200%"),
@@ -158,7 +158,7 @@ MUTATIONS: tuple[Mutation, ...] = (
     M("limits-memory", "limits.py", "if est.memory > mm:", "if est.memory > 10 * mm:",
       "tests/test_limits.py", "the memory limit ten times too loose"),
     # -- io ------------------------------------------------------------------------------------------
-    M("io-no-fsync", "io.py", "os.replace(tmp, p)", "os.replace(tmp, str(p) + '.new')", "tests/test_io.py",
+    M("io-no-fsync", "io.py", "os.replace(tmp, real)", "os.replace(tmp, str(real) + '.new')", "tests/test_io.py",
       "the atomic write renames to the wrong name"),
 )
 
