@@ -31,6 +31,7 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from exopin.checks import check_number
 from exopin.exceptions import DesignError
 from exopin.leg.design import EXOROBOWALKER, Actuator, LegDesign
 from exopin.leg.subject import Subject
@@ -44,29 +45,12 @@ MAX_BAR = 100.0
 
 
 def _fraction(value: Any, param: str) -> float:
-    msg = f"{param}: must be a finite number in [0, 1] (fraction of the segment from its proximal joint)"
-    if isinstance(value, bool):
-        raise DesignError(f"{msg}, got {value!r}")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise DesignError(f"{msg}, got {value!r}") from None
-    if not (math.isfinite(x) and 0.0 <= x <= 1.0):
-        raise DesignError(f"{msg}, got {value!r}")
-    return x
+    return check_number(value, param=param, unit="(fraction of the segment from its proximal joint)",
+                        low=0.0, high=1.0, low_open=False, error=DesignError)
 
 
 def _nonneg(value: Any, param: str, unit: str, high: float) -> float:
-    msg = f"{param}: must be a finite number in [0, {high:g}] {unit}"
-    if isinstance(value, bool):
-        raise DesignError(f"{msg}, got {value!r}")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise DesignError(f"{msg}, got {value!r}") from None
-    if not (math.isfinite(x) and 0.0 <= x <= high):
-        raise DesignError(f"{msg}, got {value!r}")
-    return x
+    return check_number(value, param=param, unit=unit, low=0.0, high=high, low_open=False, error=DesignError)
 
 
 @dataclass(frozen=True)

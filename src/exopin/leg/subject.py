@@ -45,6 +45,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from exopin.checks import check_number
 from exopin.exceptions import DesignError
 
 SEGMENTS = ("thigh", "shank", "foot")
@@ -57,18 +58,14 @@ ADULT_NOTE = ("segment values from an adult table ({table}) scaled by stature an
 
 
 def _frac(value: Any, *, param: str, high: float = 1.0, allow_zero: bool = False) -> float:
-    """A fraction in (0, high] (or [0, high]); raises DesignError naming ``param``."""
-    lo = "[" if allow_zero else "("
-    msg = f"{param}: must be a finite number in {lo}0, {high:g}]"
-    if isinstance(value, bool):
-        raise DesignError(f"{msg}, got {value!r}")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise DesignError(f"{msg}, got {value!r}") from None
-    if not (math.isfinite(x) and x <= high and (x >= 0 if allow_zero else x > 0)):
-        raise DesignError(f"{msg}, got {value!r}")
-    return x
+    """A fraction in (0, high] (or [0, high]); raises DesignError naming ``param``. Text of a
+    number (a CSV table's cell) is read as that number."""
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            pass  # refused below, naming the parameter
+    return check_number(value, param=param, unit="", low=0.0, high=high, low_open=not allow_zero, error=DesignError)
 
 
 @dataclass(frozen=True)
