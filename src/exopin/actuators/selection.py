@@ -170,6 +170,23 @@ def pareto_mask(objective, mass) -> np.ndarray:
     return out
 
 
+def ranked(table: pd.DataFrame) -> pd.DataFrame:
+    """Candidate rows ranked: feasible first, then by ``objective`` and ``actuator_mass`` (then
+    ``design``, stably), with the ``pareto`` column (the feasible front of objective vs mass) and
+    ``rank`` (1, 2, ... over the feasible rows; missing for the others) in front."""
+    table = table.copy()
+    table["pareto"] = False
+    feas = table["feasible"].to_numpy(bool)
+    if feas.any():
+        mask = pareto_mask(table.loc[feas, "objective"], table.loc[feas, "actuator_mass"])
+        table.loc[table.index[feas][mask], "pareto"] = True
+    table = table.sort_values(["feasible", "objective", "actuator_mass", "design"],
+                              ascending=[False, True, True, True], kind="mergesort").reset_index(drop=True)
+    rank = pd.array([i + 1 if f else pd.NA for i, f in enumerate(table["feasible"])], dtype="Int64")
+    table.insert(0, "rank", rank)
+    return table
+
+
 def _fmt(x: float, digits: int = 3) -> str:
     return f"{x:.{digits}g}"
 
@@ -416,14 +433,5 @@ def select(catalog: Catalog | str | os.PathLike | list | None = None,
                     "reasons": "; ".join(reasons), "placeholders": " ".join(c.placeholders),
                     "extrapolated": c.extrapolated})
         rows.append(row)
-    table = pd.DataFrame(rows)
-    table["pareto"] = False
-    feas = table["feasible"].to_numpy()
-    if feas.any():
-        mask = pareto_mask(table.loc[feas, "objective"], table.loc[feas, "actuator_mass"])
-        table.loc[table.index[feas][mask], "pareto"] = True
-    table = table.sort_values(["feasible", "objective", "actuator_mass", "design"],
-                              ascending=[False, True, True, True], kind="mergesort").reset_index(drop=True)
-    rank = pd.array([i + 1 if f else pd.NA for i, f in enumerate(table["feasible"])], dtype="Int64")
-    table.insert(0, "rank", rank)
+    table = ranked(pd.DataFrame(rows))
     return Selection(table, objective, joint, aggregate, omegas, lay, res, designs, cat)

@@ -60,7 +60,7 @@ def select_for_gait(traj, *, catalog=None, layout=None, normative=None, body_mas
     from tqdm.std import tqdm  # text bars: no ipywidgets needed in a notebook
 
     from exopin.actuators.catalog import Catalog, load_catalog
-    from exopin.actuators.selection import Layout, pareto_mask
+    from exopin.actuators.selection import Layout, ranked
     from exopin.leg.model import load_model
 
     if kind not in KINDS:
@@ -96,16 +96,7 @@ def select_for_gait(traj, *, catalog=None, layout=None, normative=None, body_mas
         row.update({"peak_limit": c.peak_limit, "rated_limit": c.rated_limit, "speed_limit": c.speed_limit,
                     "reasons": "; ".join(reasons), "placeholders": " ".join(c.placeholders)})
         rows.append(row)
-    table = pd.DataFrame(rows)
-    table["pareto"] = False
-    feas = table["feasible"].to_numpy()
-    if feas.any():
-        mask = pareto_mask(table.loc[feas, "objective"], table.loc[feas, "actuator_mass"])
-        table.loc[table.index[feas][mask], "pareto"] = True
-    table = table.sort_values(["feasible", "objective", "actuator_mass", "design"],
-                              ascending=[False, True, True, True], kind="mergesort").reset_index(drop=True)
-    table.insert(0, "rank", pd.array([i + 1 if f else pd.NA for i, f in enumerate(table["feasible"])], dtype="Int64"))
-    return table
+    return ranked(pd.DataFrame(rows))
 
 
 def gait_selection_report(table: pd.DataFrame, traj, kind: str, objective: str, top: int = 10) -> str:
