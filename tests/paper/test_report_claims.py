@@ -212,3 +212,25 @@ def test_the_papers_latex_is_shown_as_symbols():
 def test_report_page_has_no_latex(out):
     page = (out / "report.html").read_text(encoding="utf-8")
     assert "\\omega" not in page and "$N" not in page
+
+
+def test_a_claim_whose_quantity_is_not_found_has_an_empty_margin_and_fails():
+    """A range claim with no range at all (margin -inf inside) is written as an empty margin, so the
+    table has no infinity (tables never carry inf) and the claim still fails."""
+    import dataclasses
+    import math
+
+    from exopin.analysis.sweep import omega_grid
+    from exopin.paper.claims import claims_table
+    from exopin.paper.figures import all_figures
+    from exopin.paper.study import StudyConfig, compute_figure
+
+    cfg = StudyConfig(omegas=omega_grid(0.1, 10.0, 40))
+    spec = next(s for s in all_figures() if s.number == 8)
+    std = spec.cases[1].design
+    same = dataclasses.replace(spec, cases=tuple(dataclasses.replace(c, design=std.renamed(f"same{i}"))
+                                                 for i, c in enumerate(spec.cases)))  # no heavier case: no band
+    table = claims_table({8: compute_figure(same, cfg)}, cfg, mass_range=None).set_index("id")
+    row = table.loc["fig8-heavier-knee-torque"]
+    assert not row["holds"] and math.isnan(row["margin"])
+    assert not table["margin"].isin([math.inf, -math.inf]).any()

@@ -13,6 +13,8 @@ table marks them ``fitted``, the others are the real test of the reproduction.
 
 from __future__ import annotations
 
+import math
+
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
@@ -528,7 +530,9 @@ def claims_table(figures: dict[int, FigureData], cfg: StudyConfig, *,
         in_range, note = _mass_note(by_mass, c.id) if by_mass else (None, "not computed")
         records.append({"id": c.id, "figure": c.figure, "claim": c.claim,
                         "paper_value": f"\u201c{quote}\u201d" if quote else "", "source": where,
-                        "paper": c.paper, "ours": c.ours, "tolerance": c.tolerance, "margin": c.margin,
+                        "paper": c.paper, "ours": c.ours, "tolerance": c.tolerance,
+                        # no finite margin (the quantity was not found at all): empty, and the claim fails
+                        "margin": c.margin if math.isfinite(c.margin) else float("nan"),
                         "margin_unit": c.margin_unit, "holds": bool(c.holds),
                         "holds_for_mass_range": in_range, "mass_range_note": note, "fitted": c.fitted})
     return pd.DataFrame(records, columns=list(COLUMNS))
