@@ -281,3 +281,16 @@ def test_no_range_check_override(cwd, leg_urdf, capsys):
     (cwd / "heavy.urdf").write_text(text[:i] + '<mass value="500' + text[j:])
     refuse(["swing", "heavy.urdf", "--omega", "4"], capsys, words=("--no-range-check",))
     assert main(["swing", "heavy.urdf", "--omega", "4", "--no-range-check", "-o", "s.csv"]) == 0
+
+
+def test_force_over_a_dead_writers_temp_file(cwd, capsys):
+    """A variants folder holding an earlier grid and a dead writer's temp .urdf: --force replaces the
+    grid, the temp file is removed once (not also counted as a stale variant), exit 0."""
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    assert main(["variants", "--ratio", "50,80", "-q", "-o", "v"]) == 0
+    leftover = cwd / "v" / f"{TMP_PREFIX}{dead.pid}-left.urdf"
+    leftover.write_bytes(b"partial")
+    assert main(["variants", "--ratio", "120", "-q", "--force", "-o", "v"]) == 0, capsys.readouterr().err
+    assert not leftover.exists()
+    assert len([p for p in (cwd / "v").iterdir() if p.suffix == ".urdf"]) == 1  # the new grid only

@@ -23,7 +23,7 @@ from tqdm.std import tqdm  # text bars: no ipywidgets needed in a notebook
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign, check_name, format_value
 from exopin.exceptions import DesignError, OutputError
-from exopin.io import atomic_write, check_output_dir, remove_stale_temps, write_table
+from exopin.io import TMP_PREFIX, atomic_write, check_output_dir, remove_stale_temps, write_table
 from exopin.leg.urdf import render_urdf
 
 PARAMETERS: dict[str, str] = {
@@ -210,6 +210,8 @@ def previous_variants(folder: Path) -> set[str]:
         except (OSError, ValueError, KeyError, pd.errors.ParserError):
             pass
     for f in folder.glob("*.urdf"):
+        if f.name.startswith(TMP_PREFIX):  # a writer's temp file (removed, or kept, by remove_stale_temps)
+            continue
         try:
             with open(f, "rb") as fh:
                 if b"<exopin:design" in fh.read(200_000):
@@ -252,13 +254,13 @@ def write_variants(grid: Mapping[str, list[Any]], outdir: str | os.PathLike[str]
     if len(set(names)) != len(names):  # cannot happen with distinct values; a guard for the index
         raise DesignError("grid: two variants would share a file name")
     folder = check_output_dir(outdir)
+    remove_stale_temps(folder)
     stale = sorted(previous_variants(folder) - set(names))
     if stale and not force:
         raise OutputError(f"outdir: {str(folder)!r} already holds {len(stale)} other variants (e.g. "
                           f"{stale[0]}); use another folder, or --force (force=True) to replace them")
-    remove_stale_temps(folder)
     for f in stale:
-        (folder / f).unlink()
+        (folder / f).unlink(missing_ok=True)
     rows = []
     disable = (not progress) if progress is not None else None
     for params, design in tqdm(variants, desc="variants", unit="urdf", disable=disable):
