@@ -290,7 +290,8 @@ def test_force_over_a_dead_writers_temp_file(cwd, capsys):
     dead.wait()
     assert main(["variants", "--ratio", "50,80", "-q", "-o", "v"]) == 0
     leftover = cwd / "v" / f"{TMP_PREFIX}{dead.pid}-left.urdf"
-    leftover.write_bytes(b"partial")
+    first = next(p for p in sorted((cwd / "v").iterdir()) if p.suffix == ".urdf")
+    leftover.write_bytes(first.read_bytes())  # killed after writing all of it, before the rename
     assert main(["variants", "--ratio", "120", "-q", "--force", "-o", "v"]) == 0, capsys.readouterr().err
     assert not leftover.exists()
     assert len([p for p in (cwd / "v").iterdir() if p.suffix == ".urdf"]) == 1  # the new grid only
