@@ -440,11 +440,16 @@ def main_job_command(where: str | None) -> tuple[list[str], dict[str, str]]:
     env = dict(os.environ)
     env.pop("PYTHONWARNINGS", None)
     env["MPLBACKEND"] = "Agg"
-    launcher = "import sys; from exopin.cli import main; sys.exit(main())"
+    # the checkout's src first and every other exopin source tree off the path: an editable install
+    # of this checkout (a regular package) would otherwise win over an older namespace-package layout
+    launcher = ("import os, sys; src = sys.argv.pop(1); "
+                "sys.path[:] = [src] + [p for p in sys.path if p != src and ('site-packages' in p "
+                "or not os.path.isdir(os.path.join(p, 'exopin')))]; "
+                "import exopin.cli as c; assert c.__file__.startswith(src), c.__file__; sys.exit(c.main())")
     root = Path(__file__).resolve().parent.parent if where is None else Path(where).resolve()
     if (root / "src" / "exopin").is_dir():
-        env["PYTHONPATH"] = str(root / "src")
-        return [sys.executable, "-c", launcher], env
+        env.pop("PYTHONPATH", None)
+        return [sys.executable, "-c", launcher, str(root / "src")], env
     for exe in (root / "bin" / "exopin", root / ".venv" / "bin" / "exopin"):
         if exe.is_file():
             env.pop("PYTHONPATH", None)
