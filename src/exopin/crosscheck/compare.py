@@ -241,3 +241,21 @@ def reference_leg(name: str = REFERENCE_ROBOT) -> LegModel:
     return load_model(reference_urdf_path(name), name=name)
 
 
+def moving_joints(model):
+    """``(velocity index, name)`` of every moving joint of a Pinocchio ``model``, in tree order.
+
+    Raises:
+        ValidationError: a joint with more than one degree of freedom (only revolute legs are checked).
+    """
+    from exopin.exceptions import ValidationError
+
+    out = []
+    for jid in range(1, model.njoints):
+        j = model.joints[jid]
+        if j.nv == 0:
+            continue
+        name = model.names[jid]
+        if j.nv != 1 or j.nq != 1:
+            raise ValidationError(f"urdf: joint {name!r} is not 1-DoF; only revolute legs are checked")
+        out.append((j.idx_v, name))
+    return out

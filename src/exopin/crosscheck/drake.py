@@ -52,6 +52,7 @@ from typing import Any
 import numpy as np
 
 from exopin.crosscheck.compare import (
+    moving_joints,
     DEFAULT_OMEGAS,
     EXACT_PARTS,
     Comparison,
@@ -233,18 +234,12 @@ def drake_leg(leg: LegModel, *, flavour: bool = True, kinematic_tol: float = 1e-
     qi = np.empty(pm.nv, dtype=int)
     vi = np.empty(pm.nv, dtype=int)
     damping = np.zeros(pm.nv)
-    for jid in range(1, pm.njoints):
-        j = pm.joints[jid]
-        if j.nv == 0:
-            continue
-        name = pm.names[jid]
-        if j.nv != 1 or j.nq != 1:
-            raise ValidationError(f"urdf: joint {name!r} is not 1-DoF; only revolute legs are checked")
+    for iv, name in moving_joints(pm):
         if not plant.HasJointNamed(name):
             raise ValidationError(f"urdf: Drake has no joint named {name!r}")
         dj = plant.GetJointByName(name)
-        qi[j.idx_v], vi[j.idx_v] = dj.position_start(), dj.velocity_start()
-        damping[j.idx_v] = float(np.asarray(dj.default_damping_vector(), dtype=float)[0])
+        qi[iv], vi[iv] = dj.position_start(), dj.velocity_start()
+        damping[iv] = float(np.asarray(dj.default_damping_vector(), dtype=float)[0])
     je = reflected_inertia(plant)
     by_name = {n: i for i, n in enumerate(leg.joint_names)}
     armature = np.zeros(pm.nv)

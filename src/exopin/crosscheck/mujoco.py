@@ -65,6 +65,7 @@ from typing import Any
 import numpy as np
 
 from exopin.crosscheck.compare import (  # noqa: F401  (re-exported: the former validate module's API)
+    moving_joints,
     ALL_PARTS,
     DEFAULT_OMEGAS,
     DEFAULT_TOLERANCE,
@@ -296,20 +297,14 @@ def mujoco_leg(leg: LegModel, *, solref: tuple[float, float] | None = None,
         raise ValidationError(f"urdf: MuJoCo has {mj.nv} degrees of freedom, Pinocchio {pm.nv}")
     dof = np.empty(pm.nv, dtype=int)
     qadr = np.empty(pm.nv, dtype=int)
-    for jid in range(1, pm.njoints):
-        j = pm.joints[jid]
-        if j.nv == 0:
-            continue
-        name = pm.names[jid]
-        if j.nv != 1 or j.nq != 1:
-            raise ValidationError(f"urdf: joint {name!r} is not 1-DoF; only revolute legs are checked")
+    for iv, name in moving_joints(pm):
         mid = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_JOINT, name)
         if mid < 0:
             raise ValidationError(f"urdf: MuJoCo has no joint named {name!r}")
         if mj.jnt_type[mid] != mujoco.mjtJoint.mjJNT_HINGE:
             raise ValidationError(f"urdf: MuJoCo compiled joint {name!r} as a non-hinge joint")
-        dof[j.idx_v] = mj.jnt_dofadr[mid]
-        qadr[j.idx_v] = mj.jnt_qposadr[mid]
+        dof[iv] = mj.jnt_dofadr[mid]
+        qadr[iv] = mj.jnt_qposadr[mid]
     read_damping = np.array(mj.dof_damping[dof], dtype=float)
     read_floss = np.array(mj.dof_frictionloss[dof], dtype=float)
     read_arm = np.array(mj.dof_armature[dof], dtype=float)
