@@ -224,3 +224,22 @@ def test_unknown_engine_is_refused(designs):
 
     with pytest.raises(ParameterError, match="engine: must be one of regressor, reference, parallel"):
         evaluate(designs[:1], [1.0], engine="fast")
+
+
+def test_basis_is_shared_across_shank_lengths_and_equals_a_fresh_one(designs):
+    """The regressors do not depend on l_Shank (only the knee's placement, -l_Thigh, is a joint
+    placement): designs differing in the shank share one basis, equal to one built afresh."""
+    from exopin.dynamics.regressor import Basis, basis_key
+    from exopin.dynamics.trajectory import PaperSwing
+
+    phase = PaperSwing().phase_samples(24, "analytic")
+    a = designs[0]
+    b = a.with_lengths(shank=1.4 * a.shank).renamed("long_shank")
+    assert basis_key(a) == basis_key(b)
+    ba, bb = Basis.for_design(a, phase), Basis.for_design(b, phase)
+    assert bb.ym is ba.ym
+    fresh = Basis(bb.leg, phase)
+    for x, y in ((fresh.ym, bb.ym), (fresh.yc, bb.yc), (fresh.yg, bb.yg)):
+        np.testing.assert_array_equal(x, y)
+    c = a.with_lengths(thigh=1.2 * a.thigh).renamed("long_thigh")
+    assert basis_key(c) != basis_key(a) and Basis.for_design(c, phase).ym is not ba.ym

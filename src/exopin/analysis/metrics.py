@@ -131,18 +131,24 @@ def natural_frequencies(leg: LegModel, *, armature: bool = True) -> np.ndarray:
     return np.sqrt(np.clip(np.sort(ev), 0.0, None))
 
 
+REFINE_XATOL = 1e-10
+"""Absolute tolerance in log omega of the minimum refinements (:func:`refine_minimum`)."""
+
+
 def refine_minimum(f, grid: np.ndarray, values: np.ndarray) -> float:
-    """Minimise ``f`` near the smallest of ``values`` on ``grid`` (bounded Brent in log omega)."""
-    from scipy.optimize import minimize_scalar
+    """Minimise ``f`` near the smallest of ``values`` on ``grid``: bounded Brent
+    (:func:`exopin.analysis.brent.minimize_bounded`) in log omega over the smallest
+    point's two neighbours; the grid's point if the refined one is no better."""
+    from exopin.analysis.brent import minimize_bounded
 
     i = int(np.nanargmin(values))
     lo = grid[max(i - 1, 0)]
     hi = grid[min(i + 1, len(grid) - 1)]
     if lo == hi:
         return float(grid[i])
-    res = minimize_scalar(lambda x: f(math.exp(x)), bounds=(math.log(lo), math.log(hi)),
-                          method="bounded", options={"xatol": 1e-10})
-    x = float(math.exp(res.x))
+    res, _ = minimize_bounded(lambda _, x: np.array([f(math.exp(x[0]))]), [math.log(lo)], [math.log(hi)],
+                              xatol=REFINE_XATOL)
+    x = float(math.exp(res[0]))
     return x if f(x) <= values[i] else float(grid[i])
 
 

@@ -21,7 +21,7 @@ from exopin.leg.design import LegDesign
 from exopin.dynamics.inverse import inverse_dynamics
 from exopin.dynamics.regressor import IDEAL_P2P, Basis, MetricCurve, Params, design_params, kinematics_key, model_params
 from exopin.exceptions import DesignError, ParameterError, TrajectoryError
-from exopin.analysis.metrics import METRICS, period_metrics, refine_minimum
+from exopin.analysis.metrics import METRICS, period_metrics
 from exopin.leg.model import JOINT_ROLES, LegModel, as_leg, load_model
 from exopin.dynamics.trajectory import (DEFAULT_SAMPLES, HarmonicTrajectory, check_omega,
                                        check_samples, swing_for)
@@ -308,38 +308,77 @@ def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db
     (it may fall further outside the grid): that joint gets NaN, "no interior
     minimum".
     ``db_reference`` is the ideal pendulum eq. 18 divides by (see :func:`evaluate`).
+    The refinement is :func:`exopin.analysis.metrics.refine_minimum` (bounded Brent in
+    log omega); :func:`minimum_frequencies` does many items at once, with the same numbers.
     """
+    return minimum_frequencies([item], metric=metric, reference=reference, trajectory=trajectory,
+                               samples=samples, derivative=derivative, grid=grid, db_reference=db_reference)[0]
+
+
+def minimum_frequencies(items, *, metric: str = "magnitude_db", reference: bool = False, trajectory=None,
+                        samples: int = DEFAULT_SAMPLES, derivative: str = "analytic", grid=None,
+                        db_reference=None) -> np.ndarray:
+    """:func:`minimum_frequency` of each of ``items`` (designs or models with the same joints),
+    shape ``(len(items), nv)``.
+
+    Every item's curve is tabled on ``grid``; then the minima of all items and joints are
+    refined together (:func:`exopin.analysis.brent.minimize_bounded` over
+    ``[log w_{i-1}, log w_{i+1}]`` around the grid's smallest value ``w_i``, one
+    batched curve evaluation per round, :class:`~exopin.dynamics.regressor.MetricCurves`).
+    Each refinement takes the same steps as a separate one, so the numbers are the
+    same to the last bit whatever the batch.
+    """
+    import math
+
+    from exopin.analysis.brent import minimize_bounded
+    from exopin.analysis.metrics import REFINE_XATOL
+    from exopin.dynamics.regressor import MetricCurves
     from exopin.leg.exo import ExoDesign
 
-    if isinstance(item, ExoDesign):
-        item = item.leg if item.is_paper else load_model(item)
-    names = item.joint_names if isinstance(item, LegModel) else ("hip", "knee")
+    items = [(item.leg if item.is_paper else load_model(item)) if isinstance(item, ExoDesign) else item
+             for item in items]
+    if not items:
+        return np.empty((0, 2))
+    names = items[0].joint_names if isinstance(items[0], LegModel) else ("hip", "knee")
     traj = swing_for(names, trajectory)
     g = omega_grid(0.1, 10.0, 400, spacing="log") if grid is None else np.asarray(grid, float)
     phase = traj.phase_samples(check_samples(samples), derivative)
-    if isinstance(item, LegDesign):
-        basis, params = Basis.for_design(item, phase), design_params(item)
-    else:
-        basis, params = Basis(item, phase), model_params(item)
+
+    def basis_params(leg):
+        if isinstance(leg, LegDesign):
+            return Basis.for_design(leg, phase), design_params(leg)
+        return Basis(leg, phase), model_params(leg)
+
     ref = None
     if db_reference is not None and metric == "magnitude_db" and not reference:
-        ideal = ideal_of(db_reference)
-        if isinstance(ideal, LegDesign):
-            ref = (Basis.for_design(ideal, phase), design_params(ideal))
-        else:
-            ref = (Basis(ideal, phase), model_params(ideal))
-    # the metric as a cheap function of omega (engine.MetricCurve: same numbers as period_metrics)
-    values = MetricCurve(basis, params, IDEAL_P2P if reference else metric, reference=ref)
+        ref = basis_params(ideal_of(db_reference))
+    # each metric as a cheap function of omega (engine.MetricCurve: same numbers as period_metrics)
+    curves = [MetricCurve(*basis_params(item), IDEAL_P2P if reference else metric, reference=ref)
+              for item in items]
+    tables = [c(g) for c in curves]  # each (W, nv)
+    result = np.full((len(items), tables[0].shape[1]), np.nan)
+    which, joint, lo, hi, at, best = [], [], [], [], [], []
+    for d, table in enumerate(tables):
+        for j in range(table.shape[1]):
+            i = int(np.nanargmin(table[:, j]))
+            if i in (0, len(g) - 1):
+                continue  # no interior minimum: NaN
+            which.append(d), joint.append(j), at.append(i), best.append(table[i, j])
+            lo.append(math.log(g[i - 1])), hi.append(math.log(g[i + 1]))
+    if not which:
+        return result
+    which, joint, at, best = np.array(which), np.array(joint), np.array(at), np.array(best)
+    batch = MetricCurves(curves)
 
-    table = values(g)  # (W, nv)
-    result = np.empty(table.shape[1])
-    for j in range(table.shape[1]):
-        col = table[:, j]
-        i = int(np.nanargmin(col))
-        if i in (0, len(g) - 1):
-            result[j] = np.nan  # no interior minimum
-        else:
-            result[j] = refine_minimum(lambda x, j=j: float(values([x])[0, j]), g, col)
+    def value(k: np.ndarray, x: np.ndarray) -> np.ndarray:  # the metric at log omega x
+        w = np.array([math.exp(v) for v in x])
+        return batch.at(which[k], w)[np.arange(len(k)), joint[k]]
+
+    x, _ = minimize_bounded(value, lo, hi, xatol=REFINE_XATOL)
+    w = np.array([math.exp(v) for v in x])
+    final = batch.at(which, w)[np.arange(len(which)), joint]
+    # the refined point, unless the grid's own point is no worse
+    result[which, joint] = np.where(final <= best, w, g[at])
     return result
 
 

@@ -146,8 +146,15 @@ def kinematic_model(design: LegDesign) -> LegModel:
 
 
 def kinematics_key(design: LegDesign) -> tuple[float, float, float]:
-    """Designs with equal keys share a regressor basis."""
+    """Designs with equal keys are evaluated together (one group of variants)."""
     return (design.thigh, design.shank, design.gravity)
+
+
+def basis_key(design: LegDesign) -> tuple[float, float]:
+    """Designs with equal keys share a regressor basis: the regressors depend on the joint
+    placements only (:func:`kinematic_model`: the knee at ``-l_Thigh``) and on gravity, not on
+    the shank's length, which enters through the dynamic parameters."""
+    return (design.thigh, design.gravity)
 
 
 @dataclass(frozen=True)
@@ -201,7 +208,7 @@ class Basis:
 
         The regressors depend only on the kinematics and the phase samples, so
         they are cached (:data:`BASIS_CACHE_SIZE` entries, small bases only) and
-        shared, read-only, by every design with the same :func:`kinematics_key`
+        shared, read-only, by every design with the same :func:`basis_key`
         along the same samples; ``leg`` is always the design's own model.
         """
         leg = kinematic_model(design)
@@ -210,7 +217,7 @@ class Basis:
         # a large basis (many samples) has a cache of its own with one entry: a design map evaluated
         # block by block reuses it instead of rebuilding it per block, and memory holds one only
         cache, size = (_LARGE_BASIS, 1) if large else (_BASIS_CACHE, BASIS_CACHE_SIZE)
-        key = (kinematics_key(design), phase.q.shape, hash(phase.q.tobytes()), hash(phase.s1.tobytes()),
+        key = (basis_key(design), phase.q.shape, hash(phase.q.tobytes()), hash(phase.s1.tobytes()),
                hash(phase.s2.tobytes()))
         hit = cache.get(key)
         if hit is not None and all(np.array_equal(a, b) for a, b in zip(hit[0], (phase.q, phase.s1, phase.s2))):
@@ -445,3 +452,45 @@ class MetricCurve:
         if m == "magnitude_db":
             return reduce_period(t[0], self.s1, None, p2p(t[1], axis=-1), metrics=(m,))[m]
         return reduce_period(t, self.s1, w[:, None], None, metrics=(m,))[m]
+
+
+class MetricCurves:
+    """Many :class:`MetricCurve` of one metric along the same phase samples, each called at
+    its own frequency in one NumPy call (the lock-step minimum searches of
+    :func:`exopin.analysis.sweep.minimum_frequencies`).
+
+    ``curves.at(idx, w)[k]`` is ``curves[idx[k]]([w[k]])[0]`` to the last bit: each curve's
+    row ``[w^2, w, 1]`` meets its own terms in a stacked matrix product of the same shape
+    per curve, and the reductions run along the same contiguous sample axis.
+    """
+
+    def __init__(self, curves: list[MetricCurve]):
+        if not curves:
+            raise ValueError("MetricCurves: needs at least one curve")
+        first = curves[0]
+        if any(c.metric != first.metric or c.x.shape != first.x.shape or not np.array_equal(c.s1, first.s1)
+               for c in curves):
+            raise ValueError("MetricCurves: the curves must share the metric and the phase samples")
+        self.metric, self.n, self.nv, self.s1 = first.metric, first.n, first.nv, first.s1
+        self.x = np.stack([c.x for c in curves])  # (D, [2,] 3, nv*n)
+
+    def at(self, idx, omegas) -> np.ndarray:
+        """The metric of curve ``idx[k]`` at ``omegas[k]`` [rad/s], shape (P, nv)."""
+        idx = np.asarray(idx, dtype=int).reshape(-1)
+        w = np.asarray(omegas, dtype=float).reshape(-1)
+        vand = np.empty((len(w), 1, 3))
+        vand[:, 0, 0], vand[:, 0, 1], vand[:, 0, 2] = w * w, w, 1.0
+        terms = self.x[idx]  # (P, [2,] 3, nv*n)
+        if terms.ndim == 4:
+            vand = vand[:, None]
+        t = (vand @ terms).reshape(terms.shape[:-2] + (1, self.nv, self.n))
+        from exopin.analysis.metrics import p2p, reduce_period
+
+        m = self.metric
+        if m == IDEAL_P2P:
+            out = p2p(t[:, 0], axis=-1)
+        elif m == "magnitude_db":
+            out = reduce_period(t[:, 0], self.s1, None, p2p(t[:, 1], axis=-1), metrics=(m,))[m]
+        else:
+            out = reduce_period(t, self.s1, w[:, None, None], None, metrics=(m,))[m]
+        return out[:, 0, :]

@@ -17,7 +17,7 @@ from exopin.exceptions import ParameterError
 from exopin.analysis.metrics import METRICS, POWER_STATISTICS, TORQUE_STATISTICS
 from exopin.leg.model import load_model
 from exopin.analysis.metrics import natural_frequencies
-from exopin.analysis.sweep import SweepResult, evaluate, frequency_markers, minimum_frequency, omega_grid
+from exopin.analysis.sweep import SweepResult, evaluate, frequency_markers, minimum_frequencies, omega_grid
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES, PaperSwing
 from exopin.paper.figures import FigureSpec
 
@@ -134,14 +134,13 @@ def compute_figure(spec: FigureSpec, config: StudyConfig, markers: np.ndarray | 
         markers = study_markers(config)
     if spec.kind == "minfreq":
         grid = omega_grid(*FIG7_GRID, spacing="log")
-        out = {}
-        for var, designs in spec.variants.items():
-            arr = np.empty((len(designs), 2))
-            for i, d in enumerate(designs):
-                f = minimum_frequency(d, trajectory=config.trajectory, samples=config.samples,
-                                      derivative=config.derivative, grid=grid, db_reference=config.base)
-                arr[i] = np.where((f <= grid[0]) | (f >= grid[-1]), np.nan, f)  # no interior minimum
-            out[var] = arr
+        designs = [d for var in spec.variants.values() for d in var]  # every variant in one batch
+        f = minimum_frequencies(designs, trajectory=config.trajectory, samples=config.samples,
+                                derivative=config.derivative, grid=grid, db_reference=config.base)
+        f = np.where((f <= grid[0]) | (f >= grid[-1]), np.nan, f)  # no interior minimum
+        out, start = {}, 0
+        for var, group in spec.variants.items():
+            out[var], start = f[start:start + len(group)], start + len(group)
         return FigureData(spec, markers, minfreq=out)
     res = evaluate({c.design.name: c.design for c in spec.cases}, config.omegas, **config.sweep_kwargs())
     return FigureData(spec, markers, result=res)
