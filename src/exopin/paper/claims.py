@@ -24,7 +24,6 @@ import pandas as pd
 from exopin.leg.design import LegDesign
 from exopin.analysis.metrics import natural_frequencies
 from exopin.dynamics import kinematic_model
-from exopin.leg.model import load_model
 from exopin.paper.study import FigureData, StudyConfig
 
 RANGE_TOLERANCE = 0.2
@@ -442,17 +441,20 @@ def fig9_claims(d: FigureData, cfg: StudyConfig) -> list[Claim]:
 
 
 def general_claims(cfg: StudyConfig) -> list[Claim]:
-    """The claims of the Discussion that need no figure (e.g. mass alone does not move the natural frequency)."""
+    """The claims of the Discussion that need no figure (e.g. mass alone does not move the natural frequency).
+
+    The models are :func:`~exopin.dynamics.kinematic_model` (no URDF rendered), the same to the
+    last bit as the designs' loaded URDFs here."""
     base: LegDesign = cfg.base
-    f = {s: natural_frequencies(load_model(base.scaled(mass=s).without_inertia())) for s in (0.5, 1.0, 2.0)}
+    f = {s: natural_frequencies(kinematic_model(base.scaled(mass=s).without_inertia())) for s in (0.5, 1.0, 2.0)}
     spread = max(float(np.max(np.abs(f[s] - f[1.0]) / f[1.0])) for s in f)
     out = [Claim("mass-no-frequency-shift", "Discussion",
                  "mass alone does not move the natural frequency",
                  "unchanged", f"max relative change {spread:.1e}", spread < 1e-9,
                  tolerance="relative change < 1e-9 (masses x0.5, x2, Je = 0)", margin=1e-9 - spread,
                  margin_unit="relative")]
-    ideal = natural_frequencies(load_model(base), armature=False)
-    with_je = natural_frequencies(load_model(base), armature=True)
+    ideal = natural_frequencies(kinematic_model(base), armature=False)
+    with_je = natural_frequencies(kinematic_model(base), armature=True)
     out.append(Claim("je-lowers-resonance", "Fig. 9", "Je lowers the resonant frequencies below the ideal",
                      "lower", f"{with_je[0]:.2f}, {with_je[1]:.2f} vs {ideal[0]:.2f}, {ideal[1]:.2f} rad/s",
                      bool(np.all(with_je < ideal)), tolerance="strict: both modes lower",
@@ -487,17 +489,20 @@ def check_claims(figures: dict[int, FigureData], cfg: StudyConfig) -> list[Claim
 def claims_at_masses(cfg: StudyConfig, knee_masses=KNEE_MASS_RANGE,
                      figure_numbers=None) -> dict[float, dict[str, bool]]:
     """``holds`` of every claim with the standard design's m_knee set to each of ``knee_masses``."""
+    return {float(mk): claims_at_mass(cfg, mk, figure_numbers) for mk in knee_masses}
+
+
+def claims_at_mass(cfg: StudyConfig, knee_mass: float, figure_numbers=None) -> dict[str, bool]:
+    """``holds`` of every claim with the standard design's m_knee set to ``knee_mass`` [kg]
+    (one entry of :func:`claims_at_masses`; a job of its own in ``reproduce``'s worker pool)."""
     from exopin.paper.figures import all_figures
     from exopin.paper.study import compute_figure, study_markers
 
-    out: dict[float, dict[str, bool]] = {}
-    for mk in knee_masses:
-        c = replace(cfg, base=cfg.base.with_masses(knee=mk))
-        markers = study_markers(c)
-        figs = {s.number: compute_figure(s, c, markers) for s in all_figures(c.base)
-                if figure_numbers is None or s.number in figure_numbers}
-        out[float(mk)] = {x.id: bool(x.holds) for x in check_claims(figs, c)}
-    return out
+    c = replace(cfg, base=cfg.base.with_masses(knee=knee_mass))
+    markers = study_markers(c)
+    figs = {s.number: compute_figure(s, c, markers) for s in all_figures(c.base)
+            if figure_numbers is None or s.number in figure_numbers}
+    return {x.id: bool(x.holds) for x in check_claims(figs, c)}
 
 
 def _mass_note(by_mass: dict[float, dict[str, bool]], cid: str) -> tuple[bool | None, str]:
@@ -514,16 +519,19 @@ def _mass_note(by_mass: dict[float, dict[str, bool]], cid: str) -> tuple[bool | 
 
 
 def claims_table(figures: dict[int, FigureData], cfg: StudyConfig, *,
-                 mass_range: tuple[float, ...] | None = KNEE_MASS_RANGE) -> pd.DataFrame:
+                 mass_range: tuple[float, ...] | None = KNEE_MASS_RANGE,
+                 by_mass: dict[float, dict[str, bool]] | None = None) -> pd.DataFrame:
     """Every checked claim as a table with the columns :data:`COLUMNS`.
 
     ``paper_value`` quotes the paper (:data:`PAPER_QUOTES`, ``source`` says where);
     ``margin`` > 0 means inside the tolerance; ``holds_for_mass_range`` repeats the
     check with m_knee at each value of ``mass_range`` (None: not computed, the
-    column is empty).
+    column is empty). ``by_mass``: those checks already made
+    (:func:`claims_at_masses` of ``mass_range`` and the figures given).
     """
     rows = check_claims(figures, cfg)
-    by_mass = claims_at_masses(cfg, mass_range, figure_numbers=set(figures)) if mass_range else {}
+    if by_mass is None:
+        by_mass = claims_at_masses(cfg, mass_range, figure_numbers=set(figures)) if mass_range else {}
     records = []
     for c in rows:
         where, quote = PAPER_QUOTES.get(c.id, ("", ""))

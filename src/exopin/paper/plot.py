@@ -29,6 +29,8 @@ FIG7_REFERENCE_BAND = 0.05
 """Fig. 7's length curves leave out factors with |R - 1| <= this: at R = 1 the case is the dB
 reference itself (0 dB at every frequency), so its "frequency of minimum" is not defined."""
 LENGTH_VARIABLES = ("l_Thigh", "l_Shank", "l_Thigh and l_Shank")
+LEGEND_ROW_INCHES = 0.2
+"""Height of one row of the figure legend below the panels [in]."""
 
 
 def _agg_figure(**kwargs) -> Figure:
@@ -74,7 +76,7 @@ def draw(data: FigureData, config: StudyConfig) -> Figure:
         ncol = min(len(labels), 4)
         legend_rows = -(-len(labels) // ncol)
         fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
-        fig.tight_layout(rect=(0, 0.045 * legend_rows / rows + 0.02, 1, 1))
+        style.fixed_layout(fig, rows, 2, bottom=0.55 + LEGEND_ROW_INCHES * legend_rows)
         return fig
 
 
@@ -98,8 +100,8 @@ def _draw_minfreq(data: FigureData) -> Figure:
         ax.set_xlabel("factor R")
         ax.set_ylabel(r"$\omega$ of minimum magnitude torque [rad/s]")
         ax.set_title(f"({'ab'[j]}) {joint}", loc="left")
-        ax.legend(fontsize=7.5)
-    fig.tight_layout()
+        ax.legend(fontsize=7.5, loc="upper right")  # not "best": its search costs more than the plot
+    style.fixed_layout(fig, 1, 2)
     return fig
 
 

@@ -23,7 +23,7 @@ from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_
 from exopin.dynamics.trajectory import PaperSwing
 from exopin.leg.urdf import render_urdf
 from exopin.paper import report as rp
-from exopin.paper.claims import KNEE_MASS_RANGE, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
+from exopin.paper.claims import KNEE_MASS_RANGE, claims_at_mass, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
 from exopin.paper.figures import all_figures, fig8, fig10
 from exopin.paper.plot import FIG7_REFERENCE_BAND, draw, figure_bytes, render, render_pool, stop_pool
 from exopin.paper.provenance import provenance
@@ -130,7 +130,7 @@ def _verified(entry: object, digest: str, *paths: Path) -> bool:
 
 
 class _Done:
-    """An already computed result with the interface of a future."""
+    """An already computed result with the interface of a :class:`_Job`."""
 
     def __init__(self, value):
         self.value = value
@@ -141,9 +141,41 @@ class _Done:
     def done(self) -> bool:
         return True
 
+    def take(self) -> bool:
+        return False
+
+
+class _Job:
+    """A job queued in the worker pool that this process may take back and run itself
+    (:meth:`take`) if no worker has started it yet."""
+
+    def __init__(self, pool, fn, *args):
+        self.fn, self.args = fn, args
+        self.future = pool.submit(fn, *args)
+        self.local: _Done | None = None
+
+    def take(self) -> bool:
+        """Run the job here if it is still queued; True if it ran."""
+        if self.local is None and self.future.cancel():
+            self.local = _Done(self.fn(*self.args))
+            return True
+        return False
+
+    def result(self):
+        return self.local.value if self.local is not None else self.future.result()
+
+    def done(self) -> bool:
+        return self.local is not None or self.future.done()
+
 
 def _submit(pool, fn, *args):
-    return _Done(fn(*args)) if pool is None else pool.submit(fn, *args)
+    return _Done(fn(*args)) if pool is None else _Job(pool, fn, *args)
+
+
+def _help(jobs) -> None:
+    """While the workers are busy, run here the queued jobs they would reach last."""
+    for job in reversed(list(jobs)):
+        job.take()
 
 
 def freeswing_job(base: LegDesign, progress=False, verbose: bool = False) -> tuple[str, dict[str, bytes], bytes]:
@@ -264,15 +296,20 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
     bar.update("case URDFs")
     flush(block=False)
 
-    claims = claims_table(figures, cfg, mass_range=KNEE_MASS_RANGE if sensitivity else None)
-    freqs = frequencies_table(cfg)
-    tables = {"claims.csv": claims, "frequencies.csv": freqs}
-    bar.update("claims" + (" (and at m_knee 0.6 ... 1.6 kg)" if sensitivity else ""))
+    # the claims at each m_knee of the range: jobs for the workers, while this process does the rest
+    mass_jobs = {float(mk): _submit(pool, claims_at_mass, cfg, mk, set(figures))
+                 for mk in (KNEE_MASS_RANGE if sensitivity else ())}
+    tables = {"frequencies.csv": frequencies_table(cfg)}
     if sensitivity:
         tables["sensitivity_masses.csv"] = sensitivity_masses(cfg)
         bar.update("mass sensitivity")
         tables["sensitivity_phase.csv"] = sensitivity_phase(cfg)
         bar.update("phase sensitivity")
+    # this process's own work is done: it takes back the queued jobs, last first
+    _help([*(p[3] for p in pending if p[3] is not None), *mass_jobs.values()])
+    by_mass = {mk: job.result() for mk, job in mass_jobs.items()}
+    tables = {"claims.csv": claims_table(figures, cfg, mass_range=None, by_mass=by_mass), **tables}
+    bar.update("claims" + (" (and at m_knee 0.6 ... 1.6 kg)" if sensitivity else ""))
     for name, df in tables.items():
         _write_if_changed(folder / name, table_bytes(df, allow_nan=True))
         paths[name] = folder / name

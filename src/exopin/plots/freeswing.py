@@ -138,8 +138,9 @@ def plot_frequency_trends(table: pd.DataFrame) -> matplotlib.figure.Figure:
     """Simulated (markers) against linearised (lines) damped natural frequency of each mode
     over the factor R of each variable (the report's Figs. 5 and 7 trends; columns
     ``variable, R, omega_d<i>_lin, omega_d<i>_sim``)."""
-    fig = style.new_figure(figsize=(11, 4.2), constrained_layout=True)
+    fig = style.new_figure(figsize=(11, 4.2))
     axes = fig.subplots(1, 2)
+    style.fixed_layout(fig, 1, 2, left=0.6, wgap=0.7)
     markers = {"Je": "o", "N = 100R": "d", "l_Thigh": "x", "l_Shank": "*", "l_Thigh and l_Shank": "s"}
     for i, ax in enumerate(axes):
         for var, g in table.groupby("variable", sort=False):
@@ -151,5 +152,5 @@ def plot_frequency_trends(table: pd.DataFrame) -> matplotlib.figure.Figure:
         ax.set_ylabel(f"mode {i + 1} damped natural frequency [rad/s]")
         ax.set_title(f"({'ab'[i]}) mode {i + 1}: markers simulated, lines linearised", fontsize=10)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper right")
     return fig

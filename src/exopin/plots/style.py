@@ -19,8 +19,10 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 STYLE: dict[str, Any] = {"svg.hashsalt": "exopin", "figure.dpi": 100, "font.size": 9, "axes.grid": True,
-                         "grid.alpha": 0.3, "svg.fonttype": "none"}
-"""Matplotlib rc parameters of every figure (fixed SVG ids, text kept as text, light grid)."""
+                         "grid.alpha": 0.3, "svg.fonttype": "none", "axes.titley": 1.0}
+"""Matplotlib rc parameters of every figure (fixed SVG ids, text kept as text, light grid; panel
+titles at a fixed height above the axes: their automatic placement measures the tick labels
+first, the costliest part of drawing a panel)."""
 SAVE_METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
 """Fixed metadata: no date or software version in the files."""
 FORMATS = ("png", "svg")
@@ -75,13 +77,50 @@ def new_figure(**kwargs: Any) -> Figure:
     return Figure(**kwargs)
 
 
+def fixed_layout(fig: Figure, rows: int, cols: int, *, left: float = 0.75, right: float = 0.15,
+                 top: float = 0.3, bottom: float = 0.5, wgap: float = 0.85, hgap: float = 0.8) -> None:
+    """Place ``fig``'s ``rows x cols`` grid of axes by margins and gaps in inches.
+
+    The alternative, ``tight_layout``, measures every text of the figure in an extra
+    layout pass, which costs more than drawing it; these margins fit the tick
+    labels, axis labels and panel titles of exopin's figures at :data:`STYLE`'s font size.
+    """
+    width, height = fig.get_size_inches()
+    axis_w = (width - left - right - (cols - 1) * wgap) / cols
+    axis_h = (height - top - bottom - (rows - 1) * hgap) / rows
+    fig.subplots_adjust(left=left / width, right=1.0 - right / width, bottom=bottom / height,
+                        top=1.0 - top / height, wspace=wgap / axis_w, hspace=hgap / axis_h)
+
+
+PNG_COMPRESSION = 3
+"""zlib level of the PNGs: a third of the default level's encoding time for 15 % more bytes."""
+
+
 def figure_bytes(fig: Figure, fmt: str = "png", *, dpi: float | None = None, **overrides: Any) -> bytes:
-    """Render ``fig`` to PNG or SVG bytes with :data:`SAVE_METADATA` (same data -> same bytes)."""
+    """Render ``fig`` to PNG or SVG bytes with :data:`SAVE_METADATA` (same data -> same bytes).
+
+    A PNG is the Agg canvas's RGBA pixels encoded by Pillow, as RGB when every pixel is
+    opaque (:data:`PNG_COMPRESSION`; no metadata but the resolution)."""
     buf = io.BytesIO()
     with context(**overrides):
-        kw = {} if dpi is None else {"dpi": dpi}
-        fig.savefig(buf, format=fmt, metadata=SAVE_METADATA[fmt], **kw)
-    return buf.getvalue()
+        if fmt != "png":
+            fig.savefig(buf, format=fmt, metadata=SAVE_METADATA[fmt], **({} if dpi is None else {"dpi": dpi}))
+            return buf.getvalue()
+        import matplotlib
+        import numpy as np
+        from PIL import Image
+
+        saved = matplotlib.rcParams["savefig.dpi"]
+        res = float(dpi if dpi is not None else (fig.dpi if saved == "figure" else saved))
+        fig.savefig(buf, format="rgba", dpi=res)  # the Agg canvas's pixels, as savefig draws them
+    width = int(fig.get_size_inches()[0] * res)
+    pixels = np.frombuffer(buf.getvalue(), dtype=np.uint8).reshape(-1, width, 4)
+    if (pixels[..., 3] == 255).all():
+        pixels = pixels[..., :3]
+    out = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(pixels)).save(out, format="png", compress_level=PNG_COMPRESSION,
+                                                       dpi=(res, res))
+    return out.getvalue()
 
 
 def png_bytes(fig: Figure, dpi: float = 110) -> bytes:
