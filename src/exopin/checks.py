@@ -38,6 +38,9 @@ _TYPE_ERRORS: dict[type, type] = {}
 def check_number(value, *, param: str, unit: str, low: float, high: float, low_open: bool = True,
                  error: type[Exception] = ParameterError) -> float:
     """``value`` as a float in ``(low, high]`` (``[low, high]`` with ``low_open=False``), else ``error``."""
+    if (type(value) is float and (low < value if low_open else low <= value) and value <= high
+            and math.isfinite(value)):
+        return value  # the common case, checked without building the message
     lo = "(" if low_open else "["
     accepted = f"a finite number in {lo}{low:g}, {high:g}] {unit}".rstrip()
     if not is_real(value):

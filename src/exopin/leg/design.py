@@ -125,6 +125,9 @@ def check_number(value: Any, *, param: str, unit: str, low: float = 0.0, high: f
     Raises:
         DesignError: naming ``param`` and the accepted range.
     """
+    if (type(value) is float and (low <= value if allow_zero else low < value) and value <= high
+            and math.isfinite(value)):
+        return value  # the common case, checked without building the message
     lo_bracket = "[" if allow_zero else "("
     accepted = f"a finite number in {lo_bracket}{low:g}, {high:g}] {unit}".rstrip()
     from exopin.checks import is_real

@@ -18,6 +18,7 @@ from exopin.dynamics.linear import modes_from_matrices, linear_modes, linearise
 from exopin.analysis.modes import (INTEGRATORS, breakaway_angle, compare_designs, default_comparison_designs,
                                    mode_tables, transparency_map)
 from exopin.plots.freeswing import plot_frequency_trends, plot_swing, plot_transparency_map
+from exopin.dynamics.regressor import kinematic_model
 from exopin.leg.model import load_model
 
 _check = partial(check_number, error=SimulationError)
@@ -142,8 +143,8 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
             return "no oscillation"
         return "decreases" if np.all(np.diff(v) < 0) else ("increases" if np.all(np.diff(v) > 0) else "mixed")
 
-    lm = linear_modes(load_model(base))
-    li = linear_modes(load_model(ideal))
+    lm = linear_modes(kinematic_model(base))  # the designs' models, no URDF rendered
+    li = linear_modes(kinematic_model(ideal))
     errs = []
     for i in (1, 2):
         s, l_ = table[f"omega_d{i}_sim"], table[f"omega_d{i}_lin"]

@@ -15,7 +15,7 @@ import pandas as pd
 from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.exceptions import ParameterError
 from exopin.analysis.metrics import METRICS, POWER_STATISTICS, TORQUE_STATISTICS
-from exopin.leg.model import load_model
+from exopin.dynamics.regressor import kinematic_model
 from exopin.analysis.metrics import natural_frequencies
 from exopin.analysis.sweep import SweepResult, evaluate, frequency_markers, minimum_frequencies, omega_grid
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES, PaperSwing
@@ -154,7 +154,7 @@ def study_markers(config: StudyConfig) -> np.ndarray:
 
 def frequencies_table(config: StudyConfig) -> pd.DataFrame:
     """Natural frequencies of the base design: ideal, with Je; and the figure markers."""
-    leg = load_model(config.base)
+    leg = kinematic_model(config.base)  # the design's model without rendering its URDF (same bits)
     ideal = natural_frequencies(leg, armature=False)
     with_je = natural_frequencies(leg, armature=True)
     markers = study_markers(config)
