@@ -137,6 +137,43 @@ def run_exopin(exe: str, *args: str, cwd: str | os.PathLike | None = None) -> su
     return subprocess.run([exe, *args], cwd=cwd, capture_output=True, timeout=120, env=env)
 
 
+def exopin_main(argv, cwd: str | os.PathLike, stdin: bytes = b"") -> subprocess.CompletedProcess:
+    """``exopin argv`` as the console script runs it, but in this process: ``exopin.cli.main(argv)``
+    with ``cwd`` as the working directory, ``stdin`` as standard input and standard output and
+    error captured as bytes (a ``CompletedProcess``; no Python start-up per call).
+
+    An exception escaping ``main`` (a bug: the console script would print a traceback and exit
+    with status 1) is reported the same way."""
+    import io
+    import traceback
+
+    from exopin.cli import main
+
+    streams = {name: io.TextIOWrapper(io.BytesIO(), encoding="utf-8", errors="backslashreplace",
+                                      write_through=True) for name in ("stdout", "stderr")}
+    saved = {name: getattr(sys, name) for name in ("stdin", "stdout", "stderr")}
+    here = os.getcwd()
+    os.chdir(cwd)
+    sys.stdin = io.TextIOWrapper(io.BytesIO(stdin), encoding="utf-8")
+    sys.stdout, sys.stderr = streams["stdout"], streams["stderr"]
+    try:
+        try:
+            code = main(list(argv))
+        except SystemExit as e:
+            code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+        except BaseException:  # noqa: BLE001 - a bug: report it as the console script would
+            sys.stderr.write(traceback.format_exc())
+            code = 1
+        for stream in streams.values():
+            stream.flush()
+    finally:
+        for name, stream in saved.items():
+            setattr(sys, name, stream)
+        os.chdir(here)
+    out, err = (streams[n].buffer.getvalue() for n in ("stdout", "stderr"))
+    return subprocess.CompletedProcess(["exopin", *argv], int(code or 0), out, err)
+
+
 @pytest.fixture
 def no_warnings():
     """Turn every ExopinWarning into an error inside the test."""

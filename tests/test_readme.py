@@ -1,7 +1,9 @@
 """Every shell command of the README runs (issue 17).
 
-The fenced ``bash`` blocks of README.md are parsed line by line and run in order in one
-temporary folder that holds the files they name (``examples/`` copied from the repository,
+The fenced ``bash`` blocks of README.md are parsed line by line and run in order, in
+:data:`GROUPS` of blocks, each group in a temporary folder of its own (the main job as a real
+process; every other single ``exopin`` command through ``exopin.cli.main`` in this process,
+:func:`conftest.exopin_main`) that holds the files they name (``examples/`` copied from the repository,
 ``leg.urdf``-style inputs made by earlier commands or by the fixture below). A command fails
 the test if it exits non-zero. Left out, each for a stated reason:
 
@@ -25,6 +27,8 @@ from pathlib import Path
 
 import pytest
 
+from conftest import exopin_main
+
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 SETUP = re.compile(r"(^|\s)(python3(\.\d+)? -m venv|\S*pip install|bash tools/install_chromium\.sh)")
@@ -36,11 +40,25 @@ def fenced_blocks(text: str, lang: str) -> list[str]:
     return re.findall(rf"^```{lang}\n(.*?)^```", text, flags=re.S | re.M)
 
 
-def readme_commands(text: str | None = None) -> list[tuple[str, str]]:
-    """(command, comment) of every line of the README's bash blocks; comment lines skipped."""
+GROUPS = {"main-job": (0,), "design-and-view": (1, 2, 3, 5, 6, 8, 9), "map": (4,), "engines": (7,),
+          "gait": (10,), "identify-and-child": (11, 12)}
+"""The README's bash blocks (by index), in groups that each run in a folder of their own (so the
+groups can run side by side); a block's commands run in order, later ones reading earlier outputs."""
+PROMISED = {"main-job": ("out/report.html", "out/claims.csv"),
+            "design-and-view": ("leg.urdf", "variants/index.csv", "grid_variants/index.csv", "swing.html"),
+            "map": ("map.csv", "map_optimum.csv", "map.png"), "engines": ("diff.csv", "validate.md"),
+            "gait": (), "identify-and-child": ("id.urdf",)}
+"""Files each group's commands promise."""
+
+
+def readme_commands(text: str | None = None, blocks=None) -> list[tuple[str, str]]:
+    """(command, comment) of every line of the README's bash blocks (only ``blocks``, by index, if
+    given); comment lines skipped."""
     text = README.read_text(encoding="utf-8") if text is None else text
     out = []
-    for block in fenced_blocks(text, "bash"):
+    for i, block in enumerate(fenced_blocks(text, "bash")):
+        if blocks is not None and i not in blocks:
+            continue
         for line in block.splitlines():
             if not line.strip() or line.lstrip().startswith("#"):
                 continue
@@ -101,7 +119,8 @@ def _inputs(folder: Path, exe_dir: Path) -> None:
     from exopin.leg.urdf import write_urdf
 
     shutil.copytree(ROOT / "examples", folder / "examples")
-    for name, d in (("a", EXOROBOWALKER), ("b", EXOROBOWALKER.with_ratio(50)), ("c", EXOROBOWALKER.with_ratio(100))):
+    for name, d in (("a", EXOROBOWALKER), ("b", EXOROBOWALKER.with_ratio(50)), ("c", EXOROBOWALKER.with_ratio(100)),
+                    ("leg", EXOROBOWALKER.with_ratio(50))):  # leg.urdf: for the groups that do not make it
         write_urdf(d, folder / f"{name}.urdf")
     (folder / "grid.toml").write_text("[grid]\nratio = [30, 50]\nthigh = {start = 0.3, stop = 0.5, num = 3}\n")
     s = PaperSwing().sample(4.0, 64)
@@ -118,8 +137,16 @@ def _inputs(folder: Path, exe_dir: Path) -> None:
             (folder / names[-1]).write_text(m.group(1), encoding="utf-8")
 
 
+def test_readme_groups_cover_every_bash_block_once():
+    """A new bash block of the README must join a group (or it would never run)."""
+    count = len(fenced_blocks(README.read_text(encoding="utf-8"), "bash"))
+    assert sorted(i for g in GROUPS.values() for i in g) == list(range(count))
+    assert set(PROMISED) == set(GROUPS)
+
+
 @pytest.mark.slow
-def test_every_readme_command_runs(tmp_path, exopin_exe):
+@pytest.mark.parametrize("group", list(GROUPS))
+def test_every_readme_command_runs(group, tmp_path, exopin_exe):
     exe_dir = Path(exopin_exe).parent
     _inputs(tmp_path, exe_dir)
     env = dict(os.environ)
@@ -127,22 +154,24 @@ def test_every_readme_command_runs(tmp_path, exopin_exe):
     env["PATH"] = f"{exe_dir}{os.pathsep}{env.get('PATH', '')}"
     env["MPLBACKEND"] = "Agg"
     failures, ran, left_out = [], 0, []
-    for cmd, comment in readme_commands():
+    for cmd, comment in readme_commands(blocks=GROUPS[group]):
         part, why = runnable(cmd, comment)
         if why:
             left_out.append(f"{cmd} -> {why}")
         if part is None:
             continue
-        r = subprocess.run(["bash", "-c", part], cwd=tmp_path, env=env, capture_output=True, timeout=900,
-                           stdin=subprocess.DEVNULL)
+        words = shlex.split(part)
+        if group != "main-job" and words[0] == "exopin" and "&&" not in words:
+            r = exopin_main(words[1:], tmp_path)  # in this process: no Python start-up per command
+        else:  # the main job as a real process, as a user runs it
+            r = subprocess.run(["bash", "-c", part], cwd=tmp_path, env=env, capture_output=True, timeout=900,
+                               stdin=subprocess.DEVNULL)
         ran += 1
         if r.returncode != 0:
             failures.append(f"{part}\n  exit {r.returncode}: {r.stderr.decode(errors='replace').strip()[-800:]}")
     assert not failures, "README commands that fail:\n" + "\n".join(failures)
-    assert ran >= 20
-    # what the commands promise exists
-    for name in ("out/report.html", "out/claims.csv", "leg.urdf", "variants/index.csv", "grid_variants/index.csv",
-                 "diff.csv", "validate.md", "map.csv", "map_optimum.csv", "map.png", "swing.html", "id.urdf"):
+    assert ran >= len(GROUPS[group])
+    for name in PROMISED[group]:  # what the commands promise exists
         assert (tmp_path / name).is_file(), name
 
 

@@ -4,8 +4,8 @@ Each cell runs ``exopin`` in a fresh temporary folder (its working directory;
 every input and output path lies inside it): most cells call the CLI's
 ``main(argv)`` in this process (working directory, stdin, stdout and stderr
 swapped for the call; no Python start-up per cell), one after the other; the
-controls and the few cells of :data:`SUBPROCESS_CELLS` run the venv's ``exopin``
-as a real subprocess, several at a time, meanwhile. Every cell checks that
+few cells of :data:`SUBPROCESS_CELLS` and controls of :data:`SUBPROCESS_CONTROLS` run the
+venv's ``exopin`` as a real subprocess, several at a time, meanwhile. Every cell checks that
 
 * the exit status is 2 (usage) or 1 (input);
 * stderr is exactly one line, naming the problem (a keyword of the case);
@@ -31,21 +31,20 @@ show without ``-s``).
 from __future__ import annotations
 
 import argparse
-import io
 import os
 import shutil
 import subprocess
 import sys
 import threading
 import time
-import traceback
 from collections.abc import Callable
-from contextlib import redirect_stderr, redirect_stdout
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import pytest
+
+from conftest import exopin_main
 
 pytestmark = pytest.mark.slow
 
@@ -63,8 +62,10 @@ SUBPROCESS_CELLS = frozenset({
     ("required input absent", "map"),
     ("urdf: file missing", "identify"),
 })
-"""(case, command) cells that run as real subprocesses, besides every control; the other
-cells call ``exopin.cli.main`` in this process."""
+"""(case, command) cells that run as real subprocesses; the other cells call ``exopin.cli.main``
+in this process."""
+SUBPROCESS_CONTROLS = frozenset({"urdf", "swing", "variants"})
+"""Commands whose control runs as a real subprocess too (the others in this process)."""
 
 # -- the commands -----------------------------------------------------------------------------
 
@@ -439,37 +440,18 @@ def run_exopin_timed(argv: list[str], cwd: Path, env: dict, *,
 
 
 def run_exopin_inprocess(argv: list[str], cwd: Path) -> tuple[int, str, float, float]:
-    """Call ``exopin.cli.main(argv)`` in this process with ``cwd`` as working directory, an empty
-    stdin and captured stdout/stderr: (exit status, stderr, wall s, CPU s of this process).
-
-    An exception escaping ``main`` (a bug: the console script would print a traceback and exit
-    with status 1) is reported the same way."""
-    from exopin.cli import main
-
-    err, out = io.StringIO(), io.StringIO()
-    here = os.getcwd()
-    stdin = sys.stdin
+    """:func:`conftest.exopin_main` (``main(argv)`` in this process, an empty stdin):
+    (exit status, stderr, wall s, CPU s of this process)."""
     t0, c0 = time.monotonic(), time.process_time()
-    os.chdir(cwd)
-    sys.stdin = io.StringIO("")
-    try:
-        with redirect_stderr(err), redirect_stdout(out):
-            try:
-                code = main(list(argv))
-            except SystemExit as e:
-                code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
-            except BaseException:  # noqa: BLE001 - a bug: report it as the console script would
-                err.write(traceback.format_exc())
-                code = 1
-    finally:
-        sys.stdin = stdin
-        os.chdir(here)
-    return int(code), err.getvalue(), time.monotonic() - t0, time.process_time() - c0
+    r = exopin_main(argv, cwd)
+    return r.returncode, r.stderr.decode("utf-8", "replace"), time.monotonic() - t0, time.process_time() - c0
 
 
 def in_subprocess(command: str, case: Case | None) -> bool:
-    """Whether a cell runs as a real subprocess (every control, and :data:`SUBPROCESS_CELLS`)."""
-    return case is None or (case.name, command) in SUBPROCESS_CELLS
+    """Whether a cell runs as a real subprocess (:data:`SUBPROCESS_CONTROLS`, :data:`SUBPROCESS_CELLS`)."""
+    if case is None:
+        return command in SUBPROCESS_CONTROLS
+    return (case.name, command) in SUBPROCESS_CELLS
 
 
 def _make_unwritable(folder: Path) -> bool:

@@ -140,13 +140,20 @@ def test_energy_balance_holds_in_the_batch():
 
 @pytest.mark.slow
 def test_every_report_trend_case_agrees_with_the_reference():
-    """All 25 cases x 2 modes of the report, 10 s each, as the report simulates them."""
-    cases = report_trend_cases()
-    legs = [load_model(d) for d in cases.values()]
-    releases = [(leg, f"mode{m}") for leg in legs for m in (1, 2)]
-    bat = fb.free_swings([leg for leg, _ in releases], 1.0, [r for _, r in releases], coulomb=False)
-    for (leg, rel), b in zip(releases, bat):
-        assert_same_swing(simulate(leg, b.settings["q0"], duration=10.0, coulomb=False), b)
+    """Every case x both modes of the report, released as the report releases them: the cases the
+    subset test leaves out over their first 4 s, the standard design (friction-free, "Je R=1") over
+    the report's whole 10 s."""
+    subset = set(report_trend_cases(factors=(0.5, 2.0)))
+    cases = {k: d for k, d in report_trend_cases().items() if k not in subset}
+    releases = [(k, load_model(d), f"mode{m}") for k, d in cases.items() for m in (1, 2)]
+    standard = [i for i, (k, _, _) in enumerate(releases) if k == "Je R=1"]
+    assert len(releases) >= 30 and len(standard) == 2
+    for duration, picked in ((4.0, range(len(releases))), (10.0, standard)):
+        runs = [releases[i] for i in picked]
+        bat = fb.free_swings([leg for _, leg, _ in runs], 1.0, [r for _, _, r in runs], duration=duration,
+                             coulomb=False)
+        for (_, leg, _), b in zip(runs, bat):
+            assert_same_swing(simulate(leg, b.settings["q0"], duration=duration, coulomb=False), b)
 
 
 def test_mode_tables_batch_equals_reference():

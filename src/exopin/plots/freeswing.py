@@ -42,7 +42,7 @@ def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXO
     axes = fig.subplots(2, 2)
     first_n = t.xs(nn[0], level="ratio")
     for i, axp in enumerate(axes[0]):
-        Z = np.array([[t.loc[(j, n), f"omega_d{i + 1}"] for n in nn] for j in je])
+        Z = t[f"omega_d{i + 1}"].unstack("ratio").reindex(index=je, columns=nn).to_numpy(dtype=float)
         Zm = np.ma.masked_where(Z <= 0, Z)
         axp.set_facecolor("0.85")
         cs = axp.contourf(nn, je, Zm, levels=16, cmap="viridis")

@@ -97,30 +97,15 @@ PNG_COMPRESSION = 3
 
 
 def figure_bytes(fig: Figure, fmt: str = "png", *, dpi: float | None = None, **overrides: Any) -> bytes:
-    """Render ``fig`` to PNG or SVG bytes with :data:`SAVE_METADATA` (same data -> same bytes).
-
-    A PNG is the Agg canvas's RGBA pixels encoded by Pillow, as RGB when every pixel is
-    opaque (:data:`PNG_COMPRESSION`; no metadata but the resolution)."""
+    """Render ``fig`` to PNG (zlib level :data:`PNG_COMPRESSION`) or SVG bytes with
+    :data:`SAVE_METADATA` (same data -> same bytes)."""
     buf = io.BytesIO()
     with context(**overrides):
-        if fmt != "png":
-            fig.savefig(buf, format=fmt, metadata=SAVE_METADATA[fmt], **({} if dpi is None else {"dpi": dpi}))
-            return buf.getvalue()
-        import matplotlib
-        import numpy as np
-        from PIL import Image
-
-        saved = matplotlib.rcParams["savefig.dpi"]
-        res = float(dpi if dpi is not None else (fig.dpi if saved == "figure" else saved))
-        fig.savefig(buf, format="rgba", dpi=res)  # the Agg canvas's pixels, as savefig draws them
-    width = int(fig.get_size_inches()[0] * res)
-    pixels = np.frombuffer(buf.getvalue(), dtype=np.uint8).reshape(-1, width, 4)
-    if (pixels[..., 3] == 255).all():
-        pixels = pixels[..., :3]
-    out = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(pixels)).save(out, format="png", compress_level=PNG_COMPRESSION,
-                                                       dpi=(res, res))
-    return out.getvalue()
+        kw: dict[str, Any] = {} if dpi is None else {"dpi": dpi}
+        if fmt == "png":
+            kw["pil_kwargs"] = {"compress_level": PNG_COMPRESSION}
+        fig.savefig(buf, format=fmt, metadata=SAVE_METADATA[fmt], **kw)
+    return buf.getvalue()
 
 
 def png_bytes(fig: Figure, dpi: float = 110) -> bytes:
