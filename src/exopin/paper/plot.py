@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import os
 import sys
+from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from exopin.plots import style
 from exopin.plots.style import METRIC_LABELS, SAVE_METADATA
+
+if TYPE_CHECKING:  # matplotlib is imported where a figure is drawn (a worker, not the main process)
+    from matplotlib.figure import Figure
 
 __all__ = ["LABELS", "JOINT_TITLES", "SAVE_METADATA", "draw", "figure_bytes"]
 
