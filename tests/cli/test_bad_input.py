@@ -23,9 +23,10 @@ classes. A new command is one :class:`Command` entry (a registered command
 without one fails ``test_every_command_has_an_entry``); a case that does not
 apply to a command is shown as ``-``. A control row runs each command's base
 arguments, which must succeed: so every failure below it is the bad input's
-doing. The table (cases x commands, pass/FAIL/-) and the counts are printed at
-the end of :func:`test_bad_input_matrix` (through ``capsys.disabled()``, so they
-show without ``-s``).
+doing. The matrix runs in :data:`PARTS` parts (every third command), side by side under
+pytest-xdist; each part's table (cases x commands, pass/FAIL/-) and counts are printed at
+the end of :func:`test_bad_input_matrix` (through ``capsys.disabled()``, so they show
+without ``-s`` when the tests run in one process, ``-n 0``), and are in its failure message.
 """
 
 from __future__ import annotations
@@ -637,9 +638,14 @@ def test_every_command_has_an_entry():
     assert not missing, f"add a Command entry to COMMANDS in tests/test_bad_input.py for: {', '.join(missing)}"
 
 
-@pytest.fixture(scope="module")
-def matrix(tmp_path_factory):
-    commands = [c for c in registered_commands() if c in COMMANDS]
+PARTS = 3
+"""The matrix runs in this many parts, each a column of every third command (they run side by
+side under pytest-xdist)."""
+
+
+@pytest.fixture(scope="module", params=range(PARTS), ids=lambda k: f"part{k + 1}of{PARTS}")
+def matrix(tmp_path_factory, request):
+    commands = [c for c in registered_commands() if c in COMMANDS][request.param::PARTS]
     root = tmp_path_factory.mktemp("bad_input")
     jobs = []
     for ci, case in enumerate((None, *CASES)):
@@ -689,7 +695,8 @@ def test_bad_input_matrix(matrix, capsys):
     passed = [c for c in bad if c.ok]
     table = render_table(commands, cells)
     slowest = max((r.cpu for c in bad for r in c.runs), default=0.0)
-    summary = (f"bad-input matrix: {len(CASES)} cases x {len(commands)} commands = {len(bad)} applicable cells "
+    summary = (f"bad-input matrix ({', '.join(commands)}): {len(CASES)} cases x {len(commands)} commands = "
+               f"{len(bad)} applicable cells "
                f"tried, {len(passed)} passed, {len(bad) - len(passed)} failed; controls "
                f"{sum(c.ok for c in controls)}/{len(controls)} ok; slowest bad-input run {slowest:.2f} s CPU; "
                f"wall {seconds:.0f} s ({sum(in_subprocess(c.command, None if c.case == CONTROL else _case(c.case)) for c in cells)} "
@@ -701,7 +708,7 @@ def test_bad_input_matrix(matrix, capsys):
         print("\n" + table + "\n" + summary)
         if failures:
             print("failures:\n" + "\n".join(failures))
-    assert not failures, summary + "\n" + "\n".join(failures)
+    assert not failures, table + "\n" + summary + "\n" + "\n".join(failures)
 
 
 # bare `exopin` lists the commands (exit 0): tests/cli/test_surface.py

@@ -27,9 +27,9 @@ from exopin.io import TMP_PREFIX
 
 pytestmark = pytest.mark.slow
 
-VARIANTS_GRID = ("--ratio", "30:200:30", "--thigh", "0.3:0.5:10")
-"""300 URDFs: a few seconds of work."""
-N_VARIANTS = 300
+VARIANTS_GRID = ("--ratio", "30:200:10", "--thigh", "0.3:0.5:10")
+"""100 URDFs: a few seconds of work (the run is stopped after 20)."""
+N_VARIANTS = 100
 REPRODUCE = ("--no-sensitivity", "--n-omega", "50")
 REPRODUCE_FILES = {f"fig{i}.{x}" for i in range(4, 11) for x in ("csv", "png", "svg")} | {
     "claims.csv", "frequencies.csv", "report.md", "report.html"}
@@ -107,7 +107,7 @@ def expected_variants() -> dict[str, bytes]:
     from exopin.leg.variants import build_variants, parse_grid
 
     # the CLI's grid order (its option table): thigh before ratio
-    grid = parse_grid({"thigh": {"start": 0.3, "stop": 0.5, "num": 10}, "ratio": {"start": 30, "stop": 200, "num": 30}})
+    grid = parse_grid({"thigh": {"start": 0.3, "stop": 0.5, "num": 10}, "ratio": {"start": 30, "stop": 200, "num": 10}})
     return {d.name + ".urdf": render_urdf(d).encode() for _, d in build_variants(grid)}
 
 
