@@ -26,8 +26,8 @@ def add_parser(sub, common):
                    help="add the free-swing section: 25 small-amplitude simulations of the unpowered leg "
                         "against the Figs. 5 and 7 trends (1-3 s more: one vectorised integrator, in a worker)")
     p.add_argument("--jobs", type=common.number(integer=True), default=None, metavar="N",
-                   help="processes rendering figures and computing the free swing alongside "
-                        "(default: the CPUs; 1: all in one process; same files either way)")
+                   help="processes in all: this one and N-1 workers rendering figures and computing the "
+                        "free swing alongside (default: the CPUs; 1: all in one process; same files either way)")
     common.add_limits(p)
     common.add_quiet(p)
     p.add_argument("-v", "--verbose", action="store_true",

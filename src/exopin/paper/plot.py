@@ -116,7 +116,8 @@ def render(data: FigureData, config: StudyConfig) -> tuple[bytes, bytes]:
 
 
 def pool_size(workers: int | None = None) -> int:
-    """Worker processes for rendering: ``workers``, or the CPUs this process may use."""
+    """Processes for ``reproduce`` in all (this one included): ``workers``, or the CPUs this
+    process may use."""
     if workers is not None:
         from exopin.checks import check_number
 
@@ -128,11 +129,11 @@ def pool_size(workers: int | None = None) -> int:
 
 
 def render_pool(workers: int | None = None):
-    """A process pool for :func:`render` and other jobs of ``reproduce`` (None with one worker:
-    work runs in this process). Forked where the platform allows, so workers start with this
-    process's imports."""
-    n = pool_size(workers)
-    if n < 2:
+    """A process pool for :func:`render` and other jobs of ``reproduce``: ``workers - 1`` worker
+    processes, this process being the other one (None with ``workers`` 1: work runs here).
+    Forked where the platform allows, so workers start with this process's imports."""
+    n = pool_size(workers) - 1
+    if n < 1:
         return None
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor

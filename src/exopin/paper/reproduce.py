@@ -202,13 +202,14 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         sensitivity: compute the mass and phase sensitivity tables and the claims'
             ``holds_for_mass_range`` column (m_knee over :data:`KNEE_MASS_RANGE`).
         freeswing: add the free-swing section (simulated natural frequencies against
-            the Figs. 5 and 7 trends; 25 small-amplitude simulations, 15-30 s).
+            the Figs. 5 and 7 trends; 45 small-amplitude swings integrated together, a few seconds).
         progress: progress bars (None: only on a terminal).
         verbose: without a terminal, one line per stage on stderr.
         command: the command line to record in the report's provenance.
-        workers: processes that render the figures and compute the free-swing section while
-            this one computes the study (None: the CPUs this process may use; 1: all here).
-            The files are the same bytes whatever the number.
+        workers: processes in all: this one and ``workers - 1`` workers that render the figures
+            and compute the free-swing section while this one computes the study, then takes
+            back the queued jobs (None: the CPUs this process may use; 1: all here). The files
+            are the same bytes whatever the number.
 
     Returns:
         Output name -> path.
