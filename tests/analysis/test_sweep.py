@@ -265,3 +265,38 @@ def test_swing_frame_columns_and_values():
     summed = sum(parts[f"{x}_knee"] for x in ("inertial", "coriolis", "gravity", "viscous", "coulomb"))
     np.testing.assert_allclose(summed, parts["tau_knee"], rtol=1e-13, atol=1e-13)
     assert isinstance(parts, pd.DataFrame)
+
+
+def test_human_exoskeleton_designs_share_a_model_with_their_own_numbers():
+    """The regressor engine forms a human + exoskeleton design's parameters without its URDF
+    (exo_variant): the same bits as the design's own loaded model, and the same metrics."""
+    from exopin.dynamics.regressor import exo_variant, model_params
+    from exopin.leg.exo import Cuff, ExoDesign
+    from exopin.leg.model import load_model
+    from exopin.leg.subject import Subject
+
+    child = Subject(1.15, 21.0)
+    designs = [ExoDesign(subject=child, ankle_joint="passive", knee_position=kp, thigh_bar=0.8, shank_bar=0.8,
+                         cuffs=(Cuff("thigh", 0.15, 0.5),), leg=EXOROBOWALKER.with_masses(knee=m))
+               for kp in (0.0, 0.3, 1.0) for m in (0.5, 2.0)]
+    designs += [ExoDesign(subject=child, ankle_joint="actuated", hip_joint="passive"),
+                ExoDesign(subject=child, body="human", ankle_joint="actuated"),
+                ExoDesign(knee_position=0.3, thigh_bar=0.5), ExoDesign(knee_position=0.3, shank_bar=0.5)]
+    shared = 0
+    for d in designs:
+        own = load_model(d)
+        v = exo_variant(d)
+        if v is None:
+            continue
+        shared += 1
+        leg, p = v
+        assert leg.joint_names == own.joint_names
+        q = model_params(own)
+        for f in ("inertial", "armature", "coulomb", "viscous"):
+            assert np.array_equal(getattr(p, f), getattr(q, f)), (d, f)
+    assert shared >= 8
+    w = [0.5, 3.0, 7.0]
+    a = evaluate({f"d{k}": d for k, d in enumerate(designs[:6])}, w, progress=False)
+    b = evaluate({f"d{k}": load_model(d) for k, d in enumerate(designs[:6])}, w, progress=False)
+    for m in a.values:
+        assert np.array_equal(a.values[m], b.values[m], equal_nan=True), m

@@ -195,14 +195,25 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
     # designs (grouped by kinematics)
     from exopin.leg.exo import ExoDesign
 
+    # (with the regressor engine a human + exoskeleton design is not rendered either: designs of one
+    # structure share its model, each with its own parameters, :func:`~exopin.dynamics.regressor.exo_variant`)
+    from exopin.dynamics.regressor import exo_structure_key, exo_variant
+
     resolved: list[tuple[str, LegDesign | LegModel]] = []
+    variants: dict[int, tuple[object, Params]] = {}  # index -> (structure key, parameters)
     for name, it in pairs:
         if isinstance(it, ExoDesign) and it.is_paper:
             it = it.leg
         if isinstance(it, (LegDesign, LegModel)):
             resolved.append((name, it))
-        else:
-            resolved.append((name, as_leg(it)))
+            continue
+        if engine == "regressor" and isinstance(it, ExoDesign):
+            v = exo_variant(it)
+            if v is not None:
+                variants[len(resolved)] = (("exo", exo_structure_key(it)), v[1])
+                resolved.append((name, v[0]))
+                continue
+        resolved.append((name, as_leg(it)))
     first_names = next((it.joint_names for _, it in resolved if isinstance(it, LegModel)), ("hip", "knee"))
     traj = swing_for(first_names) if trajectory is None else trajectory
     if trajectory is not None and isinstance(traj, HarmonicTrajectory) and traj.nv != len(first_names):
@@ -211,10 +222,11 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
     nv = phase.q.shape[1]
     out = {m: np.empty((len(pairs), len(w), nv)) for m in METRICS}
     joint_names: tuple[str, ...] = ()
-    for _, it in resolved:
+    for i, (_, it) in enumerate(resolved):
         leg_nv = it.nv if isinstance(it, LegModel) else 2
         if leg_nv != nv:
-            raise TrajectoryError(f"trajectory: drives {nv} joints but {it.name} has {leg_nv}")
+            raise TrajectoryError(f"trajectory: drives {nv} joints but {pairs[i][1].name if i in variants else it.name} "
+                                  f"has {leg_nv}")
         if isinstance(it, LegModel):
             if nv == 2:
                 it.require_leg()
@@ -251,12 +263,20 @@ def evaluate(items, omegas=None, *, trajectory=None, samples: int = DEFAULT_SAMP
         for i, (_, it) in enumerate(resolved):
             key = kinematics_key(it) if isinstance(it, LegDesign) else ("model", i)
             groups.setdefault(key, []).append(i)
+        # one regressor basis per human + exoskeleton structure; each design stays a group of its own
+        # (its metrics the same bits as from its own model: a batch of variants may round differently)
+        exo_bases: dict[object, Basis] = {}
         bar = tqdm(total=len(resolved), desc="sweep", unit="design", disable=disable)
         for key, idx in groups.items():
             first = resolved[idx[0]][1]
             if isinstance(first, LegDesign):
                 basis = Basis.for_design(first, phase)
                 params = Params.stack([design_params(resolved[i][1]) for i in idx])
+            elif idx[0] in variants:
+                skey, params = variants[idx[0]]
+                basis = exo_bases.get(skey)
+                if basis is None:
+                    basis = exo_bases[skey] = Basis(first, phase)
             else:
                 basis = Basis(first, phase)
                 params = model_params(first)

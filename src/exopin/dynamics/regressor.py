@@ -145,6 +145,66 @@ def kinematic_model(design: LegDesign) -> LegModel:
     return LegModel(m, tpl.urdf, design.name, design, tpl.joint_names, np.array([a.ratio for a in design.joints]))
 
 
+EXO_TEMPLATE_CACHE_SIZE = 16
+"""Human + exoskeleton structures whose loaded model :func:`exo_variant` keeps."""
+_EXO_TEMPLATES: OrderedDict = OrderedDict()
+
+
+def exo_structure_key(design) -> tuple:
+    """Human + exoskeleton designs with equal keys have the same URDF tree: the same joints (modes and
+    placements), gravity and parts, the same parts without mass (they have no inertial). Such designs
+    differ in their numbers only, so one loaded model gives the kinematics of all of them."""
+    return (design.gravity, design.leg.thigh, design.leg.shank, tuple(design.mode(r) for r in ("hip", "knee", "ankle")),
+            tuple((p.name, p.segment, p.mass != 0.0) for p in design.parts()))
+
+
+def _exo_params_on(leg: LegModel, design) -> Params:
+    """The parameters of ``design`` on the model ``leg`` of its structure, as Pinocchio's URDF parser
+    forms them: each part with mass (the URDF's numbers are the floats' round-trip decimals) placed in
+    its link's frame and added to its moving joint's body in the model's frame order."""
+    m = leg.model
+    frames = list(m.frames)
+    index = {f.name: k for k, f in enumerate(frames)}
+    bodies = [pin.Inertia.Zero() for _ in range(m.njoints)]
+    for _, p in sorted((index[p.name], p) for p in design.parts() if p.mass != 0.0):
+        f = frames[index[p.name]]
+        bodies[f.parentJoint] += f.placement.act(pin.Inertia(p.mass, np.array([p.x, 0.0, p.z]),
+                                                             np.diag([p.ixx, p.iyy, p.izz])))
+    pi = np.concatenate([bodies[j].toDynamicParameters() for j in range(1, m.njoints)])
+    dyn = np.array([design.joint_dynamics(r)[:3] for r in leg.joint_names], dtype=float).reshape(-1, 3)
+    return Params(pi[None], dyn[None, :, 0], dyn[None, :, 1], dyn[None, :, 2])
+
+
+def exo_variant(design) -> tuple[LegModel, Params] | None:
+    """A human + exoskeleton design's parameters without rendering its URDF, and the model of its structure.
+
+    Rendering ``exoleg.urdf.xacro`` costs ~50 ms per design; designs with the same
+    :func:`exo_structure_key` share one loaded model (the first such design's URDF, kept in a
+    cache of :data:`EXO_TEMPLATE_CACHE_SIZE`), whose kinematics are theirs, and each design's body
+    parameters are formed from its parts the way the URDF parser forms them. On that first design
+    the formed parameters, Je and friction are checked to equal the loaded model's to the last bit;
+    a structure where they do not (e.g. a locked joint that welds a segment to its parent) gives None:
+    load the design's own URDF. The model returned carries the template design's numbers, not
+    ``design``'s: use it for the kinematics (:class:`Basis`) only.
+    """
+    key = exo_structure_key(design)
+    if key in _EXO_TEMPLATES:
+        _EXO_TEMPLATES.move_to_end(key)
+        leg = _EXO_TEMPLATES[key]
+    else:
+        leg = load_model(design)
+        own = model_params(leg)
+        mine = _exo_params_on(leg, design)
+        same = all(np.array_equal(getattr(own, f), getattr(mine, f))
+                   for f in ("inertial", "armature", "coulomb", "viscous"))
+        _EXO_TEMPLATES[key] = leg = leg if same else None
+        while len(_EXO_TEMPLATES) > EXO_TEMPLATE_CACHE_SIZE:
+            _EXO_TEMPLATES.popitem(last=False)
+    if leg is None:
+        return None
+    return leg, _exo_params_on(leg, design)
+
+
 def kinematics_key(design: LegDesign) -> tuple[float, float, float]:
     """Designs with equal keys are evaluated together (one group of variants)."""
     return (design.thigh, design.shank, design.gravity)
