@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from exopin.gait.torques import KINDS
-from exopin.plots.style import figure_bytes, new_figure, styled
+from exopin.plots.style import figure_bytes, fixed_layout, new_figure, styled
 
 KIND_LABEL = {"interaction": "interaction (exo alone)", "air": "in air (exo + passive leg)",
               "walking": "walking (approx.: exo + assist x moment)"}
@@ -18,7 +18,11 @@ def png(fig) -> bytes:
 
 
 def _figure(rows: int, cols: int, w: float = 4.0, h: float = 2.6):
-    return new_figure(figsize=(w * cols, h * rows), dpi=90, layout="constrained")
+    """A ``rows x cols`` figure laid out by fixed margins (room for the suptitle above the panels):
+    no layout pass at draw time (:func:`exopin.plots.style.fixed_layout`)."""
+    fig = new_figure(figsize=(w * cols, h * rows), dpi=90)
+    fixed_layout(fig, rows, cols, left=0.7, right=0.12, top=0.55, bottom=0.45, wgap=0.8, hgap=0.85)
+    return fig
 
 
 def _foot_off(ax, foot_off, first: bool) -> None:

@@ -72,6 +72,9 @@ def draw_design_map(df: pd.DataFrame, *, omegas=None, x: str | None = None, y: s
     with style.context(**MAP_STYLE):
         fig = style.new_figure(figsize=(3.3 * ncol, 2.9 * len(joints) + 0.5))
         axes = fig.subplots(len(joints), ncol, squeeze=False)
+        # fixed margins (no tight_layout pass at draw time); each colorbar then takes its panel's right edge
+        style.fixed_layout(fig, len(joints), ncol, left=0.8, right=0.3, top=0.9, bottom=0.5, wgap=1.1,
+                           hgap=1.0)
         for r, joint in enumerate(joints):
             for c, wv in enumerate(show):
                 ax = axes[r, c]
@@ -108,7 +111,6 @@ def draw_design_map(df: pd.DataFrame, *, omegas=None, x: str | None = None, y: s
         best = df.attrs.get("best", "min")
         fig.suptitle(title or f"{label} over {x} x {y} ({'lowest' if best == 'min' else 'highest'} "
                               f"marked with a star)", fontsize=10)
-        fig.tight_layout()
     return fig
 
 
