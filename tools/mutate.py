@@ -177,7 +177,7 @@ def run_tests(copy: Path, tests: tuple[str, ...], timeout: float) -> tuple[bool,
     """(passed, seconds, last line) of the fast tests ``tests`` in the copy."""
     env = dict(os.environ, PYTHONPATH=str(copy / "src"), MPLBACKEND="Agg")
     env.pop("PYTHONWARNINGS", None)
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-m", "not slow", "-p", "no:cacheprovider",
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-m", "not slow", "-n", "0", "-p", "no:cacheprovider",
            "--no-header", *tests]
     t0 = time.perf_counter()
     try:
