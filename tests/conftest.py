@@ -8,6 +8,10 @@
 * ``foreign_urdf``: example-robot-data's ``double_pendulum_simple.urdf``,
   located through the example_robot_data package.
 * ``closed_form``: the independent oracle of tests/oracle.py.
+* ``quick_runs``: two quick ``exopin reproduce`` runs (:data:`QUICK_REPRODUCE`), separate
+  processes in parallel, made once per test run and shared by every test (and xdist worker)
+  that reads them (:func:`shared_folder`); tests that change a run's files work on a copy.
+* ``full_study``: one default library run of the whole study, made and shared the same way.
 
 The tests folder is put on ``sys.path`` so that test modules can import the
 oracle (``import oracle as cf``) under any pytest import mode.
@@ -16,6 +20,7 @@ oracle (``import oracle as cf``) under any pytest import mode.
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import warnings
@@ -197,3 +202,96 @@ def metrics_close(got: dict, want: dict, tol: float) -> None:
         ref = np.asarray(want["power_rms"]) if m == "power_mean" else w
         scale = np.max(np.abs(ref), axis=-2, keepdims=True)
         assert np.all(np.abs(g - w) <= tol * scale), m
+
+
+# -- results shared by the whole test run ---------------------------------------------------------
+
+def shared_folder(tmp_path_factory, name: str, make) -> Path:
+    """A folder ``name`` filled by ``make(folder)`` once per test run.
+
+    Without xdist (``-n 0``) a session fixture is made once anyway: the folder is a fresh temporary
+    one. Under pytest-xdist each worker would make its own: here the first worker to ask makes it
+    in the run's shared temporary folder while the others wait on a lock, then all read it (a
+    ``make`` that fails leaves no mark, and the next worker to ask makes it again).
+    """
+    run, worker = os.environ.get("PYTEST_XDIST_TESTRUNUID"), os.environ.get("PYTEST_XDIST_WORKER")
+    try:
+        import fcntl
+    except ImportError:  # not POSIX: one per worker
+        fcntl = None
+    if not run or not worker or fcntl is None:
+        folder = tmp_path_factory.mktemp(name)
+        make(folder)
+        return folder
+    root = tmp_path_factory.getbasetemp().parent / f"shared-{run}"  # the run's folder, above every worker's
+    root.mkdir(exist_ok=True)
+    folder, done = root / name, root / f"{name}.done"
+    with open(root / f"{name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            if not done.exists():
+                if folder.exists():
+                    shutil.rmtree(folder)  # what a failed attempt left
+                folder.mkdir()
+                make(folder)
+                done.touch()
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+    return folder
+
+
+QUICK_REPRODUCE = ("--n-omega", "60", "--no-sensitivity", "-q")
+"""Options of the quick ``exopin reproduce`` runs (after ``reproduce -o OUTDIR``)."""
+
+
+def _start_reproduce(cwd: Path, out: str, seed: str) -> subprocess.Popen:
+    env = dict(os.environ)
+    env.pop("PYTHONWARNINGS", None)
+    env.pop("SOURCE_DATE_EPOCH", None)
+    env["MPLBACKEND"] = "Agg"
+    env["PYTHONHASHSEED"] = seed
+    exe = str(Path(sys.executable).with_name("exopin"))
+    return subprocess.Popen([exe, "reproduce", "-o", out, *QUICK_REPRODUCE], cwd=cwd, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+
+
+@pytest.fixture(scope="session")
+def quick_runs(tmp_path_factory) -> tuple[Path, Path]:
+    """Two quick runs of the ``exopin`` console script, ``exopin reproduce -o OUTDIR`` with
+    :data:`QUICK_REPRODUCE` (default workers; ``SOURCE_DATE_EPOCH`` unset): separate processes,
+    started together, into folders of different names, from different working directories and
+    with different ``PYTHONHASHSEED``. Each exits with 0 and writes nothing to stderr.
+
+    Shared by the whole run (:func:`shared_folder`): read them, or copy them before a change.
+    """
+    def make(root: Path) -> None:
+        (root / "a").mkdir()
+        (root / "b").mkdir()
+        procs = [_start_reproduce(root / "a", "first_run", "1"), _start_reproduce(root / "b", "second", "12345")]
+        for p in procs:
+            _, err = p.communicate(timeout=900)
+            assert p.returncode == 0, err.decode()
+            assert err == b"", err.decode()
+
+    root = shared_folder(tmp_path_factory, "quick_runs", make)
+    return root / "a" / "first_run", root / "b" / "second"
+
+
+FULL_STUDY_COMMAND = "exopin reproduce -o OUTDIR"
+"""The command line :func:`full_study` records in its report."""
+
+
+@pytest.fixture(scope="session")
+def full_study(tmp_path_factory) -> Path:
+    """One default run of the library, ``exopin.paper.reproduce(out)``: 200 frequencies, the
+    sensitivity tables and the m_knee range, the report recording :data:`FULL_STUDY_COMMAND`.
+
+    Shared by the whole run (:func:`shared_folder`): read it, or copy it before a change.
+    """
+    def make(root: Path) -> None:
+        from exopin.paper import reproduce
+
+        paths = reproduce(root / "out", progress=False, command=FULL_STUDY_COMMAND)
+        assert all(p.is_file() for p in paths.values())
+
+    return shared_folder(tmp_path_factory, "full_study", make) / "out"

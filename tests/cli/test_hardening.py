@@ -154,8 +154,16 @@ def test_reproduce_too_few_frequencies_and_derived_values(cwd, capsys):
 
 
 @pytest.mark.slow
-def test_reproduce_repairs_a_truncated_figure(cwd, capsys):
-    argv = ["reproduce", "-o", "out", "--n-omega", "5", "--no-sensitivity", "-q"]
+def test_reproduce_repairs_a_truncated_figure(cwd, capsys, quick_runs):
+    """A figure whose file no longer matches its manifest entry is redrawn. The folder starts as a
+    copy of the suite's quick run (``quick_runs`` of tests/conftest.py): the first run here, with
+    its options, completes it (it keeps the figures) and the second repairs fig4.png."""
+    import shutil
+
+    from conftest import QUICK_REPRODUCE
+
+    shutil.copytree(quick_runs[0], cwd / "out")
+    argv = ["reproduce", "-o", "out", *QUICK_REPRODUCE]
     assert main(argv) == 0
     fig = cwd / "out" / "fig4.png"
     good = fig.read_bytes()

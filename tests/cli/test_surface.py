@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import run_exopin
+from conftest import QUICK_REPRODUCE, exopin_main, run_exopin
 from exopin import __version__
 from exopin.cli import COMMANDS, available_commands, build_parser, main
 from exopin.exceptions import DesignError, OutputError
@@ -109,16 +109,18 @@ def test_space_separated_list_is_explained(capsys):
 
 
 def test_dash_o_dash_writes_to_stdout(tmp_path, exopin_exe):
+    """``-o -``: the console script writes to its real standard output (urdf); the other commands
+    run in this process (``conftest.exopin_main``, standard output captured as bytes)."""
     r = run_exopin(exopin_exe, "urdf", "--ratio", "50", "-o", "-", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith(b"<?xml") and b'name="exorobowalker-N50"' in r.stdout
-    r = run_exopin(exopin_exe, "sweep", "--n-omega", "3", "--samples", "32", "-q", "-o", "-", cwd=tmp_path)
+    r = exopin_main(["sweep", "--n-omega", "3", "--samples", "32", "-q", "-o", "-"], cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     df = pd.read_csv(io.BytesIO(r.stdout))
     assert len(df) == 6 and list(df["design"].unique()) == ["exorobowalker"]
-    r = run_exopin(exopin_exe, "mjcf", "--ratio", "50", "-o", "-", cwd=tmp_path)
+    r = exopin_main(["mjcf", "--ratio", "50", "-o", "-"], cwd=tmp_path)
     assert r.returncode == 0 and r.stdout.startswith(b"<?xml") and b"<mujoco" in r.stdout, r.stderr
-    r = run_exopin(exopin_exe, "subject", "--subject-stature", "1.15", "--subject-mass", "21", "-o", "-", cwd=tmp_path)
+    r = exopin_main(["subject", "--subject-stature", "1.15", "--subject-mass", "21", "-o", "-"], cwd=tmp_path)
     assert r.returncode == 0 and r.stdout.startswith(b"segment,"), r.stderr
     assert list(tmp_path.iterdir()) == []  # no file named '-'
 
@@ -264,11 +266,19 @@ def test_progress_bars_need_no_ipywidgets():
     assert users == []
 
 
-def test_reproduce_verbose_prints_one_line_per_stage(tmp_path):
+def test_reproduce_verbose_prints_one_line_per_stage(tmp_path, quick_runs):
+    """``-v`` without a terminal: one line per stage on stderr; without ``-v``: nothing.
+
+    Both runs (``python -m exopin``, real processes with stderr a pipe) go into a copy of the
+    suite's quick run (``quick_runs`` of tests/conftest.py, the same options but ``-q``): every
+    stage is gone through (each figure checked against the manifest) without redrawing."""
+    import shutil
     import subprocess
     import sys
 
-    r = subprocess.run([sys.executable, "-m", "exopin", "reproduce", "--no-sensitivity", "--n-omega", "20", "-v",
+    shutil.copytree(quick_runs[0], tmp_path / "out")
+    opts = [o for o in QUICK_REPRODUCE if o != "-q"]
+    r = subprocess.run([sys.executable, "-m", "exopin", "reproduce", *opts, "-v",
                         "-o", str(tmp_path / "out")], capture_output=True, timeout=600)
     assert r.returncode == 0, r.stderr.decode()
     lines = r.stderr.decode().splitlines()  # not a terminal: no bar, one line per stage
@@ -277,6 +287,6 @@ def test_reproduce_verbose_prints_one_line_per_stage(tmp_path):
     assert [ln.split(" ", 1)[1].split(" ", 1)[0] for ln in lines] == [f"{i}/{n}" for i in range(1, n + 1)]
     stages = [ln.split(" ", 2)[2] for ln in lines]
     assert {f"fig{k}" for k in range(4, 11)} <= set(stages) and stages[-1] == "report", lines
-    quiet = subprocess.run([sys.executable, "-m", "exopin", "reproduce", "--no-sensitivity", "--n-omega", "20",
+    quiet = subprocess.run([sys.executable, "-m", "exopin", "reproduce", *opts,
                             "-o", str(tmp_path / "out")], capture_output=True, timeout=600)
     assert quiet.returncode == 0 and quiet.stderr == b""  # without -v and a terminal: nothing

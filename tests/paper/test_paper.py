@@ -15,7 +15,12 @@
 * (f) two runs into two folders give byte-identical files.
 
 The quick runs use ``--n-omega 60 --no-sensitivity``; one full default run
-(200 frequencies, sensitivity tables) serves (a) to (c).
+(200 frequencies, sensitivity tables) serves (a) to (c). Both are made once per test run
+and shared with the other modules that read them (``quick_runs`` and ``full_study`` of
+tests/conftest.py: the two quick runs are separate processes of the console script); a
+test that changes files works on a copy. A further run of the CLI goes through
+``exopin.cli.main`` in this process (``conftest.exopin_main``) unless it is about the
+console script itself (bad OUTDIR: exit status and stderr).
 """
 
 from __future__ import annotations
@@ -25,16 +30,17 @@ import importlib
 import json
 import os
 import re
+import shutil
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import run_exopin
+from conftest import QUICK_REPRODUCE, exopin_main, run_exopin
 
 from exopin.leg.design import EXOROBOWALKER
-from exopin.io import TMP_PREFIX
+from exopin.io import TMP_PREFIX, table_bytes
 from exopin.analysis.metrics import METRICS
 from exopin.paper import (
     StudyConfig,
@@ -46,7 +52,7 @@ from exopin.paper import (
 from exopin.analysis.sweep import evaluate, minimum_frequency, omega_grid, sweep
 
 KEYS = tuple(f"fig{n}" for n in range(4, 11))
-QUICK = ("--n-omega", "60", "--no-sensitivity", "-q")
+QUICK = QUICK_REPRODUCE  # ("--n-omega", "60", "--no-sensitivity", "-q")
 RTOL = 1e-9
 
 
@@ -60,28 +66,29 @@ def files(folder: Path) -> dict[str, bytes]:
     return {p.relative_to(folder).as_posix(): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
 
 
-def cli_reproduce(exe: str, out: Path, *extra: str) -> None:
-    r = run_exopin(exe, "reproduce", "-o", str(out), *QUICK, *extra)
+def cli_reproduce(out: Path, *extra: str) -> None:
+    """``exopin reproduce -o out`` with :data:`QUICK` (and ``extra``), in this process: exit 0, no stderr."""
+    r = exopin_main(["reproduce", "-o", str(out), *QUICK, *extra], cwd=out.parent)
     assert r.returncode == 0, r.stderr.decode()
     assert r.stderr == b"", r.stderr.decode()
 
 
-@pytest.fixture(scope="module")
-def full(tmp_path_factory) -> Path:
-    """One default run of the library (200 frequencies, with the sensitivity tables)."""
-    out = tmp_path_factory.mktemp("full") / "out"
-    paths = reproduce(out, progress=False)
-    assert all(p.is_file() for p in paths.values())
-    return out
+@pytest.fixture(autouse=True)
+def _no_source_date_epoch(monkeypatch):
+    """The shared quick runs are made without SOURCE_DATE_EPOCH: so are this module's own runs."""
+    monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
 
 
-@pytest.fixture(scope="module")
-def quick(tmp_path_factory, exopin_exe) -> tuple[Path, Path]:
-    """Two quick CLI runs (separate processes) into two folders."""
-    root = tmp_path_factory.mktemp("quick")
-    for name in ("a", "b"):
-        cli_reproduce(exopin_exe, root / name)
-    return root / "a", root / "b"
+@pytest.fixture
+def full(full_study) -> Path:
+    """One default run of the library (200 frequencies, with the sensitivity tables; shared, read only)."""
+    return full_study
+
+
+@pytest.fixture
+def quick(quick_runs) -> tuple[Path, Path]:
+    """Two quick CLI runs (separate processes) into two folders (shared, read only)."""
+    return quick_runs
 
 
 def curve_specs(base=EXOROBOWALKER):
@@ -228,7 +235,8 @@ def test_claims_follow_the_assumed_masses(quick):
     base = EXOROBOWALKER.with_masses(knee=2.0)
     cfg = quick_config(base=base)
     figures = {spec.number: compute_figure(spec, cfg) for spec in all_figures(base)}
-    heavy = claims_table(figures, cfg).set_index("id")
+    # as the CLI's --no-sensitivity run: no m_knee range (the columns compared do not depend on it)
+    heavy = claims_table(figures, cfg, mass_range=None).set_index("id")
     assert list(std.index) == list(heavy.index)
     assert (std.claim == heavy.claim).all()  # 'paper' may quote w_hat, which moves with the masses
     changed = set(std.index[std.ours != heavy.ours])
@@ -237,10 +245,12 @@ def test_claims_follow_the_assumed_masses(quick):
     assert {f"fig10-{c}-hip" for c in ("power-max", "torque-max", "power-range")} <= changed, sorted(changed)
     knee_torque_rows = {i for i in changed if i.startswith("fig10-") and i.endswith("-knee")} - {"fig10-valley-knee"}
     assert not knee_torque_rows, sorted(changed)
-    # and the standard configuration gives back the CLI's table exactly
+    # and the standard configuration gives back the CLI's table exactly, byte for byte
     cfg0 = quick_config()
-    again = claims_table({n: compute_figure(s, cfg0) for n, s in ((s.number, s) for s in all_figures())}, cfg0)
+    again = claims_table({n: compute_figure(s, cfg0) for n, s in ((s.number, s) for s in all_figures())}, cfg0,
+                         mass_range=None)
     assert list(again.ours) == list(std.ours)
+    assert table_bytes(again, allow_nan=True) == (a / "claims.csv").read_bytes()
 
 
 # -- (c) figures and reports -------------------------------------------------------------------
@@ -422,7 +432,7 @@ def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_p
 # -- (f) determinism ---------------------------------------------------------------------------
 
 @pytest.mark.slow
-def test_two_runs_are_byte_identical(quick, exopin_exe):
+def test_two_runs_are_byte_identical(quick, tmp_path):
     a, b = quick
     fa, fb = files(a), files(b)
     assert sorted(fa) == sorted(fb)
@@ -433,23 +443,24 @@ def test_two_runs_are_byte_identical(quick, exopin_exe):
     assert differ == []
 
     # a rerun into a complete folder keeps every file (no rewrite) and changes nothing
+    # (into a copy of the shared run, times kept)
+    b = tmp_path / b.name
+    shutil.copytree(quick[1], b)
     stamps = {n: (b / n).stat().st_mtime_ns for n in fb if n != ".exopin-manifest.json"}
-    cli_reproduce(exopin_exe, b)
+    cli_reproduce(b)
     assert files(b) == fb
     assert {n: (b / n).stat().st_mtime_ns for n in stamps} == stamps
 
 
 @pytest.mark.slow
-def test_a_changed_statistic_redraws_the_figures(quick, exopin_exe, tmp_path):
+def test_a_changed_statistic_redraws_the_figures(quick, tmp_path):
     """A rerun with another panel statistic must not keep the old figures (the CSVs do not change)."""
-    import shutil
-
     from exopin.paper.plot import draw, figure_bytes
 
     a, _ = quick
     out = tmp_path / "out"
     shutil.copytree(a, out)
-    cli_reproduce(exopin_exe, out, "--torque-stat", "peak")
+    cli_reproduce(out, "--torque-stat", "peak")
     assert (out / "fig8.csv").read_bytes() == (a / "fig8.csv").read_bytes()
     cfg = quick_config(torque_metric="torque_peak")
     spec = next(s for s in all_figures() if s.number == 8)
@@ -476,9 +487,10 @@ def test_markdown_sections_become_html_tables():
 # -- (f) the process pool ------------------------------------------------------------------------
 
 @pytest.mark.slow
-def test_same_files_whatever_the_number_of_workers(quick, exopin_exe, tmp_path):
-    """Figures rendered in worker processes (the default) or all in one process: the same bytes."""
-    cli_reproduce(exopin_exe, tmp_path / "one", "--jobs", "1")
+def test_same_files_whatever_the_number_of_workers(quick, tmp_path):
+    """Figures rendered in worker processes (the default, the console script's run) or all in one
+    process (``--jobs 1``, here): the same bytes."""
+    cli_reproduce(tmp_path / "one", "--jobs", "1")
     one, default = files(tmp_path / "one"), files(quick[0])
     assert one.keys() == default.keys()
 
@@ -493,9 +505,17 @@ def test_same_files_whatever_the_number_of_workers(quick, exopin_exe, tmp_path):
 
 
 @pytest.mark.slow
-def test_freeswing_section_in_a_worker_equals_in_process(tmp_path):
+def test_freeswing_section_in_a_worker_equals_in_process(quick, tmp_path):
+    """The free-swing section computed in a worker process or in this one: the same files.
+
+    Both runs start from a copy of the quick run (the same configuration), so the figures are
+    kept (their manifest entries verify; rendering in a worker or here is the subject of
+    :func:`test_same_files_whatever_the_number_of_workers`): what is computed is the free-swing
+    section (in a worker with ``workers=2``, here with ``workers=1``), its files and the report."""
     cfg = quick_config()
     a, b = tmp_path / "pool", tmp_path / "here"
+    for folder in (a, b):
+        shutil.copytree(quick[0], folder)
     reproduce(a, config=cfg, sensitivity=False, freeswing=True, progress=False, workers=2)
     reproduce(b, config=cfg, sensitivity=False, freeswing=True, progress=False, workers=1)
     fa, fb = files(a), files(b)

@@ -14,7 +14,6 @@ import pytest
 from exopin import __version__
 from exopin.analysis.sweep import evaluate
 from exopin.leg.design import EXOROBOWALKER
-from exopin.paper import reproduce
 from exopin.paper.claims import COLUMNS, KNEE_MASS_RANGE, PAPER_QUOTES
 from exopin.paper.figures import FIG9_RATIOS, fig10, fig10_cases
 from exopin.paper.report import inline_html, math_html
@@ -23,10 +22,10 @@ PAPER = Path("/work/shared/seeds/000_2ea34611eb38399e.txt")
 
 
 @pytest.fixture(scope="module")
-def out(tmp_path_factory) -> Path:
-    folder = tmp_path_factory.mktemp("report") / "out"
-    reproduce(folder, progress=False, command="exopin reproduce -o OUTDIR")
-    return folder
+def out(full_study) -> Path:
+    """The default run of the library, ``reproduce(folder, command=FULL_STUDY_COMMAND)`` (the
+    ``full_study`` of tests/conftest.py, made once per test run and shared: read only)."""
+    return full_study
 
 
 @pytest.fixture(scope="module")
