@@ -12,6 +12,8 @@
   processes in parallel, made once per test run and shared by every test (and xdist worker)
   that reads them (:func:`shared_folder`); tests that change a run's files work on a copy.
 * ``full_study``: one default library run of the whole study, made and shared the same way.
+* ``exopin_main(argv, cwd)``: ``exopin argv`` through ``exopin.cli.main`` in this process (no
+  Python start-up), stdout and stderr captured as bytes, for tests not about a real process.
 
 The tests folder is put on ``sys.path`` so that test modules can import the
 oracle (``import oracle as cf``) under any pytest import mode.
