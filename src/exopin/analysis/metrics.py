@@ -132,24 +132,50 @@ def natural_frequencies(leg: LegModel, *, armature: bool = True) -> np.ndarray:
 
 
 REFINE_XATOL = 1e-10
-"""Absolute tolerance in log omega of the minimum refinements (:func:`refine_minimum`)."""
+"""Absolute tolerance in log omega of the minimum refinements (:func:`refine_minima`)."""
+
+
+def refine_minima(f, grid: np.ndarray, at, best) -> np.ndarray:
+    """Refine several grid minima at once: problem ``k`` minimises ``f`` between the neighbours of
+    ``grid[at[k]]`` (the grid's edge at an end), where the grid's value is ``best[k]``, by bounded
+    Brent in log omega (:func:`exopin.analysis.brent.minimize_bounded`, every problem in lock
+    step); the grid's point where the refined one is no better.
+
+    Args:
+        f: ``f(k, omegas)`` -> the values of problems ``k`` (integer array) at ``omegas``.
+        grid: the increasing grid [rad/s].
+        at, best: per problem, the index of its smallest grid value and that value.
+
+    Returns:
+        The refined frequency of each problem [rad/s].
+    """
+    from exopin.analysis.brent import minimize_bounded
+
+    at = np.asarray(at, dtype=int).reshape(-1)
+    best = np.asarray(best, dtype=float).reshape(-1)
+    out = np.asarray(grid, dtype=float)[at].copy()
+    lo = grid[np.maximum(at - 1, 0)]
+    hi = grid[np.minimum(at + 1, len(grid) - 1)]
+    k = np.flatnonzero(lo != hi)  # a one-point grid has nothing to refine
+    if not k.size:
+        return out
+
+    def exp(x) -> np.ndarray:  # math.exp, element by element: the same bits as a scalar search
+        return np.array([math.exp(v) for v in x])
+
+    x, _ = minimize_bounded(lambda i, u: f(k[i], exp(u)), [math.log(v) for v in lo[k]],
+                            [math.log(v) for v in hi[k]], xatol=REFINE_XATOL)
+    w = exp(x)
+    out[k] = np.where(f(k, w) <= best[k], w, out[k])
+    return out
 
 
 def refine_minimum(f, grid: np.ndarray, values: np.ndarray) -> float:
-    """Minimise ``f`` near the smallest of ``values`` on ``grid``: bounded Brent
-    (:func:`exopin.analysis.brent.minimize_bounded`) in log omega over the smallest
-    point's two neighbours; the grid's point if the refined one is no better."""
-    from exopin.analysis.brent import minimize_bounded
-
+    """Minimise ``f`` near the smallest of ``values`` on ``grid`` (:func:`refine_minima` of one
+    problem: ``f(omega)`` -> a number)."""
     i = int(np.nanargmin(values))
-    lo = grid[max(i - 1, 0)]
-    hi = grid[min(i + 1, len(grid) - 1)]
-    if lo == hi:
-        return float(grid[i])
-    res, _ = minimize_bounded(lambda _, x: np.array([f(math.exp(x[0]))]), [math.log(lo)], [math.log(hi)],
-                              xatol=REFINE_XATOL)
-    x = float(math.exp(res[0]))
-    return x if f(x) <= values[i] else float(grid[i])
+    return float(refine_minima(lambda _, w: np.array([f(float(v)) for v in w]), np.asarray(grid, dtype=float),
+                               [i], [values[i]])[0])
 
 
 def grid_minimum(x: np.ndarray, y: np.ndarray, *, log: bool = True) -> np.ndarray:

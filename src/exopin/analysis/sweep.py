@@ -328,7 +328,7 @@ def minimum_frequency(item: LegDesign | LegModel, *, metric: str = "magnitude_db
     (it may fall further outside the grid): that joint gets NaN, "no interior
     minimum".
     ``db_reference`` is the ideal pendulum eq. 18 divides by (see :func:`evaluate`).
-    The refinement is :func:`exopin.analysis.metrics.refine_minimum` (bounded Brent in
+    The refinement is :func:`exopin.analysis.metrics.refine_minima` (bounded Brent in
     log omega); :func:`minimum_frequencies` does many items at once, with the same numbers.
     """
     return minimum_frequencies([item], metric=metric, reference=reference, trajectory=trajectory,
@@ -342,16 +342,13 @@ def minimum_frequencies(items, *, metric: str = "magnitude_db", reference: bool 
     shape ``(len(items), nv)``.
 
     Every item's curve is tabled on ``grid``; then the minima of all items and joints are
-    refined together (:func:`exopin.analysis.brent.minimize_bounded` over
+    refined together (:func:`exopin.analysis.metrics.refine_minima` over
     ``[log w_{i-1}, log w_{i+1}]`` around the grid's smallest value ``w_i``, one
     batched curve evaluation per round, :class:`~exopin.dynamics.regressor.MetricCurves`).
     Each refinement takes the same steps as a separate one, so the numbers are the
     same to the last bit whatever the batch.
     """
-    import math
-
-    from exopin.analysis.brent import minimize_bounded
-    from exopin.analysis.metrics import REFINE_XATOL
+    from exopin.analysis.metrics import refine_minima
     from exopin.dynamics.regressor import MetricCurves
     from exopin.leg.exo import ExoDesign
 
@@ -377,28 +374,22 @@ def minimum_frequencies(items, *, metric: str = "magnitude_db", reference: bool 
               for item in items]
     tables = [c(g) for c in curves]  # each (W, nv)
     result = np.full((len(items), tables[0].shape[1]), np.nan)
-    which, joint, lo, hi, at, best = [], [], [], [], [], []
+    which, joint, at, best = [], [], [], []
     for d, table in enumerate(tables):
         for j in range(table.shape[1]):
             i = int(np.nanargmin(table[:, j]))
             if i in (0, len(g) - 1):
                 continue  # no interior minimum: NaN
             which.append(d), joint.append(j), at.append(i), best.append(table[i, j])
-            lo.append(math.log(g[i - 1])), hi.append(math.log(g[i + 1]))
     if not which:
         return result
-    which, joint, at, best = np.array(which), np.array(joint), np.array(at), np.array(best)
+    which, joint = np.array(which), np.array(joint)
     batch = MetricCurves(curves)
 
-    def value(k: np.ndarray, x: np.ndarray) -> np.ndarray:  # the metric at log omega x
-        w = np.array([math.exp(v) for v in x])
+    def value(k: np.ndarray, w: np.ndarray) -> np.ndarray:  # problem k's metric at omegas w
         return batch.at(which[k], w)[np.arange(len(k)), joint[k]]
 
-    x, _ = minimize_bounded(value, lo, hi, xatol=REFINE_XATOL)
-    w = np.array([math.exp(v) for v in x])
-    final = batch.at(which, w)[np.arange(len(which)), joint]
-    # the refined point, unless the grid's own point is no worse
-    result[which, joint] = np.where(final <= best, w, g[at])
+    result[which, joint] = refine_minima(value, g, at, best)
     return result
 
 

@@ -197,9 +197,10 @@ def exo_variant(design) -> tuple[LegModel, Params] | None:
         mine = _exo_params_on(leg, design)
         same = all(np.array_equal(getattr(own, f), getattr(mine, f))
                    for f in ("inertial", "armature", "coulomb", "viscous"))
-        _EXO_TEMPLATES[key] = leg = leg if same else None
+        _EXO_TEMPLATES[key] = leg if same else None
         while len(_EXO_TEMPLATES) > EXO_TEMPLATE_CACHE_SIZE:
             _EXO_TEMPLATES.popitem(last=False)
+        return (leg, mine) if same else None
     if leg is None:
         return None
     return leg, _exo_params_on(leg, design)
