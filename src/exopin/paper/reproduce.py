@@ -25,7 +25,8 @@ from exopin.leg.urdf import render_urdf
 from exopin.paper import report as rp
 from exopin.paper.claims import KNEE_MASS_RANGE, claims_at_mass, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
 from exopin.paper.figures import all_figures, fig8, fig10
-from exopin.paper.plot import FIG7_REFERENCE_BAND, draw, figure_bytes, render, render_pool, stop_pool
+from exopin.paper.jobs import Done, Scheduler
+from exopin.paper.plot import FIG7_REFERENCE_BAND, draw, figure_bytes, pool_size, render, render_pool, stop_pool
 from exopin.paper.provenance import provenance
 from exopin.progress import Stages
 from exopin.paper.study import FigureData, StudyConfig, compute_figure, frequencies_table, study_markers
@@ -129,55 +130,6 @@ def _verified(entry: object, digest: str, *paths: Path) -> bool:
     return isinstance(files, dict) and all(verify_digest(p, files.get(p.name)) for p in paths)
 
 
-class _Done:
-    """An already computed result with the interface of a :class:`_Job`."""
-
-    def __init__(self, value):
-        self.value = value
-
-    def result(self):
-        return self.value
-
-    def done(self) -> bool:
-        return True
-
-    def take(self) -> bool:
-        return False
-
-
-class _Job:
-    """A job queued in the worker pool that this process may take back and run itself
-    (:meth:`take`) if no worker has started it yet."""
-
-    def __init__(self, pool, fn, *args):
-        self.fn, self.args = fn, args
-        self.future = pool.submit(fn, *args)
-        self.local: _Done | None = None
-
-    def take(self) -> bool:
-        """Run the job here if it is still queued; True if it ran."""
-        if self.local is None and self.future.cancel():
-            self.local = _Done(self.fn(*self.args))
-            return True
-        return False
-
-    def result(self):
-        return self.local.value if self.local is not None else self.future.result()
-
-    def done(self) -> bool:
-        return self.local is not None or self.future.done()
-
-
-def _submit(pool, fn, *args):
-    return _Done(fn(*args)) if pool is None else _Job(pool, fn, *args)
-
-
-def _help(jobs) -> None:
-    """While the workers are busy, run here the queued jobs they would reach last."""
-    for job in reversed(list(jobs)):
-        job.take()
-
-
 def freeswing_job(base: LegDesign, progress=False, verbose: bool = False) -> tuple[str, dict[str, bytes], bytes]:
     """The free-swing section of the report: ``(markdown, {csv name: bytes}, png bytes)``
     (a job for a worker process: only bytes travel back)."""
@@ -235,9 +187,10 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         check_planned(folder, cfg, sensitivity=sensitivity, freeswing=freeswing)
     folder = check_output_dir(outdir)
     remove_stale_temps(folder)
-    pool = render_pool(workers)
+    pool, size = render_pool(workers), pool_size(workers)
     try:
-        paths = _reproduce(folder, cfg, sensitivity, freeswing, progress, verbose, command, pool)
+        paths = _reproduce(folder, cfg, sensitivity, freeswing, progress, verbose, command,
+                           Scheduler(pool, size - 1))
     except BaseException:
         stop_pool(pool, kill=True)  # interrupted or failed: no worker outlives the run
         raise
@@ -246,11 +199,11 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
 
 
 def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: bool, progress, verbose: bool,
-               command: str | None, pool) -> dict[str, Path]:
+               command: str | None, jobs: Scheduler) -> dict[str, Path]:
     manifest = _manifest(folder)
     paths: dict[str, Path] = {}
     # the free swing (the longest job) starts first, in a worker, while the study is computed here
-    swing_job = _submit(pool, freeswing_job, cfg.base) if freeswing and pool is not None else None
+    swing_job = jobs.submit(freeswing_job, cfg.base) if freeswing and jobs.pool is not None else None
     specs = all_figures(cfg.base)
     markers = study_markers(cfg)
     figures: dict[int, FigureData] = {}
@@ -283,7 +236,7 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
         csv_path, png_path, svg_path = (folder / f"{spec.key}.{x}" for x in ("csv", "png", "svg"))
         entry = manifest.get(spec.key)
         done = _verified(entry, digest, png_path, svg_path)
-        job = None if done else _submit(pool, render, data, cfg)
+        job = None if done else jobs.submit(render, data, cfg)
         pending.append((spec, digest, csv, job, entry))
         paths.update({f"{spec.key}.csv": csv_path, f"{spec.key}.png": png_path, f"{spec.key}.svg": svg_path})
         flush(block=False)
@@ -298,7 +251,7 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
     flush(block=False)
 
     # the claims at each m_knee of the range: jobs for the workers, while this process does the rest
-    mass_jobs = {float(mk): _submit(pool, claims_at_mass, cfg, mk, set(figures))
+    mass_jobs = {float(mk): jobs.submit(claims_at_mass, cfg, mk, set(figures))
                  for mk in (KNEE_MASS_RANGE if sensitivity else ())}
     tables = {"frequencies.csv": frequencies_table(cfg)}
     if sensitivity:
@@ -307,7 +260,7 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
         tables["sensitivity_phase.csv"] = sensitivity_phase(cfg)
         bar.update("phase sensitivity")
     # this process's own work is done: it takes back the queued jobs, last first
-    _help([*(p[3] for p in pending if p[3] is not None), *mass_jobs.values()])
+    jobs.help()
     by_mass = {mk: job.result() for mk, job in mass_jobs.items()}
     tables = {"claims.csv": claims_table(figures, cfg, mass_range=None, by_mass=by_mass), **tables}
     bar.update("claims" + (" (and at m_knee 0.6 ... 1.6 kg)" if sensitivity else ""))
@@ -319,7 +272,7 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
 
     title, blocks = report_blocks(cfg, figures, tables)
     if freeswing:
-        markdown, swing_tables, png = (swing_job or _Done(freeswing_job(cfg.base, progress, verbose))).result()
+        markdown, swing_tables, png = (swing_job or Done(freeswing_job(cfg.base, progress, verbose))).result()
         _write_if_changed(folder / "freeswing.png", png)
         for name, data in swing_tables.items():
             _write_if_changed(folder / name, data)
