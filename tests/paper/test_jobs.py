@@ -3,16 +3,16 @@ wait where this process can take them back (the last first)."""
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 
 import pytest
 
 from exopin.paper.jobs import Done, Scheduler
 
 RAN_HERE: list[int] = []
+PREPARED: list[str] = []
+PARENT = os.getpid()
 
 
 def _blocked(gate: str) -> int:
@@ -22,6 +22,10 @@ def _blocked(gate: str) -> int:
             break
         time.sleep(0.01)
     return os.getpid()
+
+
+def _prepared() -> tuple[list[str], bool]:
+    return list(PREPARED), os.getpid() != PARENT
 
 
 def _quick(k: int) -> tuple[int, int]:
@@ -37,19 +41,19 @@ class Gate(str):
 
 
 @pytest.fixture()
-def one_worker(tmp_path):
-    ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else None)
-    gate = Gate(tmp_path / "open")
-    pool = ProcessPoolExecutor(max_workers=1, mp_context=ctx)
-    yield pool, gate
-    gate.set()
-    pool.shutdown(wait=True, cancel_futures=True)
+def gate(tmp_path):
+    g = Gate(tmp_path / "open")
+    yield g
+    g.set()  # a job still blocked ends
 
 
-def test_a_busy_worker_holds_one_job_and_this_process_takes_the_rest_last_first(one_worker):
-    pool, gate = one_worker
+def test_a_busy_worker_holds_one_job_and_this_process_takes_the_rest_last_first(gate):
     RAN_HERE.clear()
-    jobs = Scheduler(pool, 1)
+    with Scheduler(1) as jobs:
+        _busy_worker(jobs, gate)
+
+
+def _busy_worker(jobs, gate):
     first = jobs.submit(_blocked, str(gate))
     rest = [jobs.submit(_quick, k) for k in range(4)]
     assert first.future is not None and all(j.future is None for j in rest)  # none handed out ahead
@@ -61,29 +65,54 @@ def test_a_busy_worker_holds_one_job_and_this_process_takes_the_rest_last_first(
     assert first.result() != os.getpid()
 
 
-def test_a_free_worker_gets_the_next_job(one_worker):
-    pool, gate = one_worker
-    gate.set()
-    jobs = Scheduler(pool, 1)
-    submitted = [jobs.submit(_quick, k) for k in range(3)]
-    results = [j.result() for j in submitted]
+def test_a_free_worker_gets_the_next_job():
+    with Scheduler(1) as jobs:
+        submitted = [jobs.submit(_quick, k) for k in range(3)]
+        results = [j.result() for j in submitted]
     assert [k for k, _ in results] == [0, 1, 2]
     assert results[0][1] != os.getpid()  # the first went to the worker at once
 
 
-def test_result_of_a_queued_job_runs_it_here(one_worker):
-    pool, gate = one_worker
+def test_result_of_a_queued_job_runs_it_here(gate):
     RAN_HERE.clear()
-    jobs = Scheduler(pool, 1)
-    jobs.submit(_blocked, str(gate))
-    queued = jobs.submit(_quick, 7)
-    assert queued.result() == (7, os.getpid())
-    assert RAN_HERE == [7]
-    jobs.help()  # nothing left
-    assert RAN_HERE == [7]
+    with Scheduler(1) as jobs:
+        jobs.submit(_blocked, str(gate))
+        queued = jobs.submit(_quick, 7)
+        assert queued.result() == (7, os.getpid())
+        assert RAN_HERE == [7]
+        jobs.help()  # nothing left
+        assert RAN_HERE == [7]
+        gate.set()
 
 
-def test_without_a_pool_every_job_runs_at_once():
-    jobs = Scheduler(None, 0)
+def test_prepare_runs_once_before_the_workers_start_and_they_inherit_it():
+    calls = []
+
+    def prepare():
+        calls.append(1)
+        PREPARED.append("loaded")
+
+    with Scheduler(1, prepare=prepare) as jobs:
+        assert calls == []  # no job yet: no pool
+        seen = jobs.submit(_prepared).result()
+        jobs.submit(_quick, 1).result()
+    assert calls == [1] and seen == (["loaded"], True)
+    PREPARED.clear()
+
+
+def test_a_failed_block_kills_the_workers(gate):
+    with pytest.raises(KeyError):
+        with Scheduler(1) as jobs:
+            job = jobs.submit(_blocked, str(gate))
+            procs = list(jobs.pool._processes.values())
+            raise KeyError("stop")
+    for p in procs:
+        p.join(10)
+        assert not p.is_alive()
+    assert jobs.pool is None and job.future is not None
+
+
+def test_without_workers_every_job_runs_at_once():
+    jobs = Scheduler(0)
     job = jobs.submit(_quick, 1)
     assert isinstance(job, Done) and job.done() and job.result() == (1, os.getpid())

@@ -11,6 +11,8 @@ first, while the workers take them in order.
 from __future__ import annotations
 
 import collections
+import os
+import sys
 import threading
 
 
@@ -52,20 +54,55 @@ class Job:
         return self.local is not None or (self.future is not None and self.future.done())
 
 
-class Scheduler:
-    """Feeds ``pool`` (``workers`` processes) one job per free worker; ``pool`` None runs every
-    job here at once."""
+def pool_size(workers: int | None = None) -> int:
+    """Processes for ``reproduce`` in all (this one included): ``workers``, or the CPUs this
+    process may use."""
+    if workers is not None:
+        from exopin.checks import check_number
 
-    def __init__(self, pool, workers: int):
-        self.pool, self.slots = pool, workers
+        return int(check_number(workers, param="jobs", unit="processes", low=1, high=256, low_open=False))
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+class Scheduler:
+    """Feeds a pool of ``workers`` processes one job per free worker (``workers`` 0: every job
+    runs here at once).
+
+    The pool is made at the first job, after ``prepare()`` (what the jobs will need, loaded
+    once here: the workers are forked where the platform allows and inherit it). Use as a
+    context manager: on leaving, the workers are waited for, or killed if the block raised
+    (interrupted or failed: no worker outlives the run).
+    """
+
+    def __init__(self, workers: int, prepare=None):
+        self.slots, self.prepare = workers, prepare
+        self.pool = None
         self.queue: collections.deque[Job] = collections.deque()
         self.busy = 0
         self.lock = threading.RLock()  # a callback may run inside submit (an already finished job)
 
+    @property
+    def parallel(self) -> bool:
+        """True if jobs go to worker processes."""
+        return self.slots > 0
+
+    def __enter__(self) -> Scheduler:
+        return self
+
+    def __exit__(self, kind, value, tb) -> None:
+        self.stop(kill=kind is not None)
+
     def submit(self, fn, *args) -> Job | Done:
-        """Queue ``fn(*args)`` (run it now, here, without a pool)."""
-        if self.pool is None:
+        """Queue ``fn(*args)`` (run it now, here, without workers)."""
+        if not self.parallel:
             return Done(fn(*args))
+        if self.pool is None:
+            if self.prepare is not None:
+                self.prepare()
+            self.pool = worker_pool(self.slots)
         job = Job(self, fn, args)
         with self.lock:
             self.queue.append(job)
@@ -107,3 +144,49 @@ class Scheduler:
                     return
                 job = self.queue.pop()
             job.run_here()
+
+    def stop(self, *, kill: bool) -> None:
+        """Shut the pool down: wait for the workers to finish, or (``kill``) kill them and drop
+        the queued jobs."""
+        with self.lock:
+            self.queue.clear()
+        pool, self.pool = self.pool, None
+        if pool is None:
+            return
+        if kill:
+            for proc in list((getattr(pool, "_processes", None) or {}).values()):
+                try:
+                    proc.kill()
+                except (OSError, AttributeError):
+                    pass
+        pool.shutdown(wait=not kill, cancel_futures=True)
+
+
+def worker_pool(workers: int):
+    """A process pool of ``workers`` processes, forked where the platform allows (the workers
+    start with this process's imports)."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    method = "fork" if "fork" in mp.get_all_start_methods() else None
+    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context(method),
+                               initializer=_worker_start, initargs=(os.getpid(),))
+
+
+def _worker_start(parent: int) -> None:
+    """A worker leaves signals to the main process (which stops the workers itself: Ctrl-C
+    and SIGTERM reach the main process, which kills them) and dies with it (SIGKILL of the
+    main process leaves no orphan holding its pipes)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the main process died before the line above
+        os._exit(1)

@@ -6,8 +6,6 @@ cases' legend sits below the panels, where it covers no curve.
 
 from __future__ import annotations
 
-import os
-import sys
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -115,65 +113,14 @@ def render(data: FigureData, config: StudyConfig) -> tuple[bytes, bytes]:
     return figure_bytes(fig, "png"), figure_bytes(fig, "svg")
 
 
-def pool_size(workers: int | None = None) -> int:
-    """Processes for ``reproduce`` in all (this one included): ``workers``, or the CPUs this
-    process may use."""
-    if workers is not None:
-        from exopin.checks import check_number
-
-        return int(check_number(workers, param="jobs", unit="processes", low=1, high=256, low_open=False))
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except (AttributeError, OSError):  # not on Linux
-        return max(1, os.cpu_count() or 1)
-
-
-def render_pool(workers: int | None = None):
-    """A process pool for :func:`render` and other jobs of ``reproduce``: ``workers - 1`` worker
-    processes, this process being the other one (None with ``workers`` 1: work runs here).
-    Forked where the platform allows, so workers start with this process's imports."""
-    n = pool_size(workers) - 1
-    if n < 1:
-        return None
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-
-    method = "fork" if "fork" in mp.get_all_start_methods() else None
-    return ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context(method),
-                               initializer=_worker_start, initargs=(os.getpid(),))
-
-
-def _worker_start(parent: int) -> None:
-    """A worker leaves signals to the main process (which stops the workers itself: Ctrl-C
-    and SIGTERM reach the main process, which kills them) and dies with it (SIGKILL of the
-    main process leaves no orphan holding its pipes)."""
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    if sys.platform.startswith("linux"):
-        try:
-            import ctypes
-
-            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
-        except (OSError, AttributeError):
-            pass
-    if os.getppid() != parent:  # the main process died before the line above
-        os._exit(1)
-
-
-def stop_pool(pool, *, kill: bool) -> None:
-    """Shut a :func:`render_pool` down: wait for idle workers, or (``kill``: the run was
-    interrupted) kill them and drop the queued work."""
-    if pool is None:
-        return
-    if kill:
-        for proc in list((getattr(pool, "_processes", None) or {}).values()):
-            try:
-                proc.kill()
-            except (OSError, AttributeError):
-                pass
-    pool.shutdown(wait=not kill, cancel_futures=True)
+def warm_up() -> None:
+    """Import matplotlib's Agg backend and load the figures' font and mathtext fonts (what
+    :func:`render` needs first): run before the worker pool is forked, the workers inherit
+    them instead of each loading them again."""
+    with style.context():
+        fig = _agg_figure(figsize=(1, 1))
+        fig.text(0.5, 0.5, r"$\omega$ 0")
+        fig.canvas.draw()
 
 
 def figure_bytes(fig: Figure, fmt: str) -> bytes:

@@ -25,8 +25,8 @@ from exopin.leg.urdf import render_urdf
 from exopin.paper import report as rp
 from exopin.paper.claims import KNEE_MASS_RANGE, claims_at_mass, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
 from exopin.paper.figures import all_figures, fig8, fig10
-from exopin.paper.jobs import Done, Scheduler
-from exopin.paper.plot import FIG7_REFERENCE_BAND, draw, figure_bytes, pool_size, render, render_pool, stop_pool
+from exopin.paper.jobs import Done, Scheduler, pool_size
+from exopin.paper.plot import FIG7_REFERENCE_BAND, draw, figure_bytes, render, warm_up
 from exopin.paper.provenance import provenance
 from exopin.progress import Stages
 from exopin.paper.study import FigureData, StudyConfig, compute_figure, frequencies_table, study_markers
@@ -187,14 +187,8 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         check_planned(folder, cfg, sensitivity=sensitivity, freeswing=freeswing)
     folder = check_output_dir(outdir)
     remove_stale_temps(folder)
-    pool, size = render_pool(workers), pool_size(workers)
-    try:
-        paths = _reproduce(folder, cfg, sensitivity, freeswing, progress, verbose, command,
-                           Scheduler(pool, size - 1))
-    except BaseException:
-        stop_pool(pool, kill=True)  # interrupted or failed: no worker outlives the run
-        raise
-    stop_pool(pool, kill=False)
+    with Scheduler(pool_size(workers) - 1, prepare=warm_up) as jobs:
+        paths = _reproduce(folder, cfg, sensitivity, freeswing, progress, verbose, command, jobs)
     return paths
 
 
@@ -203,7 +197,7 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
     manifest = _manifest(folder)
     paths: dict[str, Path] = {}
     # the free swing (the longest job) starts first, in a worker, while the study is computed here
-    swing_job = jobs.submit(freeswing_job, cfg.base) if freeswing and jobs.pool is not None else None
+    swing_job = jobs.submit(freeswing_job, cfg.base) if freeswing and jobs.parallel else None
     specs = all_figures(cfg.base)
     markers = study_markers(cfg)
     figures: dict[int, FigureData] = {}
