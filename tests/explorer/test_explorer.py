@@ -8,6 +8,7 @@ reference, deterministic, under 5 MB).
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
@@ -22,6 +23,8 @@ from exopin.exceptions import ExopinError, ParameterError
 from exopin.explorer import LENGTHS, explorer_basis, explorer_html, explorer_metrics, write_explorer
 from exopin.explorer.basis import DEFAULT_PARAMS, params_design
 from exopin.leg.design import EXOROBOWALKER
+
+from conftest import exopin_main
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -115,24 +118,30 @@ def test_page_self_contained(page):
 
 def test_page_deterministic(tmp_path, basis, page):
     assert explorer_html(basis) == page
-    assert explorer_html() == page  # a fresh basis: the same bytes
+    # ``exopin explore`` in this process (a fresh basis, through the CLI) and in another one, with
+    # another hash seed and working folder and nothing of this environment: the same bytes
     a, b = tmp_path / "a.html", tmp_path / "b.html"
-    for out, seed, cwd in ((a, "1", tmp_path), (b, "12345", REPO)):  # another hash seed and folder
-        env = {"PYTHONPATH": str(REPO / "src"), "PATH": "/usr/bin:/bin", "PYTHONHASHSEED": seed}
-        r = subprocess.run([sys.executable, "-m", "exopin", "explore", "-o", str(out)], capture_output=True,
-                           text=True, cwd=cwd, env=env)
-        assert r.returncode == 0, r.stderr
-        assert "MB" in r.stdout
+    (tmp_path / "here").mkdir()
+    r = exopin_main(["explore", "-o", str(a)], tmp_path / "here")
+    assert r.returncode == 0, r.stderr.decode()
+    assert b"MB" in r.stdout
+    seed = "12345" if os.environ.get("PYTHONHASHSEED") != "12345" else "1"
+    env = {"PYTHONPATH": str(REPO / "src"), "PATH": "/usr/bin:/bin", "PYTHONHASHSEED": seed}
+    r = subprocess.run([sys.executable, "-m", "exopin", "explore", "-o", str(b)], capture_output=True,
+                       text=True, cwd=REPO, env=env)
+    assert r.returncode == 0, r.stderr
+    assert "MB" in r.stdout
     assert a.read_bytes() == b.read_bytes() == page.encode()
 
 
 def test_cli_errors(tmp_path):
-    env = {"PYTHONPATH": str(REPO / "src"), "PATH": "/usr/bin:/bin"}
+    """Usage errors and bad values: one line on stderr, no traceback, nothing written (in this process)."""
     for argv, status in ((["explore"], 2), (["explore", "-o", str(tmp_path / "x.html"), "--lengths", "0.3", "0.3"], 1),
                          (["explore", "-o", str(tmp_path / "missing" / "x.html")], 1)):
-        r = subprocess.run([sys.executable, "-m", "exopin", *argv], capture_output=True, text=True, env=env)
-        assert r.returncode == status, (argv, r.stderr)
-        assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+        r = exopin_main(argv, tmp_path)
+        err = r.stderr.decode()
+        assert r.returncode == status, (argv, err)
+        assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
 
 
