@@ -1,18 +1,14 @@
 """The explorer page in headless Chromium (selenium), opened from file:// with the network cut.
 
-The browser is set up as in tests/viewer/test_viz.py; in addition every host name
-resolves to nothing (``--host-resolver-rules``), and a script injected before the
-page runs records uncaught errors and rejected promises.
+The browser is the session's headless Chromium of tests/browser_support.py (shared with
+tests/viewer/test_viz.py; every host name but the loopback resolves to nothing), on a fresh
+blank page for each test; a script injected before each page runs records uncaught errors and
+rejected promises.
 """
 
 from __future__ import annotations
 
-import os
-import shutil
-import subprocess
-import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,44 +23,25 @@ from test_explorer import close, random_params
 
 pytestmark = pytest.mark.slow
 
-REPO = Path(__file__).resolve().parents[2]
-CHROMIUM = "/usr/bin/chromium"
-CHROMEDRIVER = "/usr/bin/chromedriver"
-CHROMIUM_FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                  "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE localhost", "--window-size=1200,900")
+WINDOW = (1200, 900)
+"""Size of the browser window [px]."""
 ERROR_PROBE = ("window.__errors = [];"
                "window.addEventListener('error', function (e) { window.__errors.push(String(e.message)); });"
                "window.addEventListener('unhandledrejection', function (e) { window.__errors.push(String(e.reason)); });")
 
-
-def _have_chromium() -> bool:
-    return shutil.which(CHROMIUM) is not None and shutil.which(CHROMEDRIVER) is not None
+pytest_plugins = ["browser_support"]  # the session's headless Chromium, shared with tests/viewer
 
 
-@pytest.fixture(scope="module")
-def browser():
-    """Headless Chromium through chromedriver (installed by tools/install_chromium.sh if missing)."""
-    if not _have_chromium() and os.geteuid() == 0:
-        subprocess.run(["bash", str(REPO / "tools" / "install_chromium.sh")], capture_output=True, timeout=900)
-    if not _have_chromium():
-        pytest.skip("chromium/chromedriver cannot be installed here (run tools/install_chromium.sh)")
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
+@pytest.fixture
+def browser(chromium):
+    """The session's headless Chromium on a fresh blank page, :data:`ERROR_PROBE` run before every
+    document this test loads."""
+    from browser_support import blank
 
-    profile = tempfile.mkdtemp(prefix="exopin-chromium-")
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = CHROMIUM
-    for flag in (*CHROMIUM_FLAGS, f"--user-data-dir={profile}"):
-        opts.add_argument(flag)
-    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
-    driver.execute_cdp_cmd("Page.addScriptToEvaluateOnNewDocument", {"source": ERROR_PROBE})
-    try:
-        yield driver
-    finally:
-        driver.quit()
-        shutil.rmtree(profile, ignore_errors=True)
+    driver = blank(chromium, *WINDOW)
+    probe = driver.execute_cdp_cmd("Page.addScriptToEvaluateOnNewDocument", {"source": ERROR_PROBE})
+    yield driver
+    driver.execute_cdp_cmd("Page.removeScriptToEvaluateOnNewDocument", {"identifier": probe["identifier"]})
 
 
 @pytest.fixture(scope="module")

@@ -6,11 +6,9 @@ import io
 import math
 import os
 import re
-import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 import urllib.request
 from pathlib import Path
@@ -32,11 +30,10 @@ SRC = REPO / "src"
 OMEGA = 4.0
 N = 48
 
-CHROMIUM = "/usr/bin/chromium"
-CHROMEDRIVER = "/usr/bin/chromedriver"
-CHROMIUM_FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                  "--enable-unsafe-swiftshader", "--window-size=800,560")
+WINDOW = (800, 560)
+"""Size of the browser window [px] (the page's viewport: 800 x 417)."""
+
+pytest_plugins = ["browser_support"]  # the session's headless Chromium, shared with tests/explorer
 
 
 # -- fixtures ----------------------------------------------------------------------------
@@ -473,31 +470,12 @@ def test_cli_serve_duration_ends_by_itself():
 
 # -- a real browser -----------------------------------------------------------------------------
 
-def _have_chromium() -> bool:
-    return shutil.which(CHROMIUM) is not None and shutil.which(CHROMEDRIVER) is not None
+@pytest.fixture
+def browser(chromium):
+    """The session's headless Chromium (tests/browser_support.py) on a fresh blank page."""
+    from browser_support import blank
 
-
-@pytest.fixture(scope="module")
-def browser():
-    """Headless Chromium through chromedriver (installed by tools/install_chromium.sh if missing)."""
-    if not _have_chromium() and os.geteuid() == 0:
-        subprocess.run(["bash", str(REPO / "tools" / "install_chromium.sh")], capture_output=True, timeout=900)
-    if not _have_chromium():
-        pytest.skip("chromium/chromedriver cannot be installed here (run tools/install_chromium.sh)")
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
-
-    profile = tempfile.mkdtemp(prefix="exopin-chromium-")
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = CHROMIUM
-    for flag in (*CHROMIUM_FLAGS, f"--user-data-dir={profile}"):
-        opts.add_argument(flag)
-    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
-    try:
-        yield driver
-    finally:
-        driver.quit()
-        shutil.rmtree(profile, ignore_errors=True)
+    return blank(chromium, *WINDOW)
 
 
 def _shot(driver) -> np.ndarray:
