@@ -109,8 +109,7 @@ def test_slider_moves_curves(page):
     curves0 = page.execute_script("return exopinExplorer.curves()")
     slider = page.find_element("id", "slider-m_ankle")
     slider.click()
-    for _ in range(40):
-        slider.send_keys(Keys.ARROW_RIGHT)
+    slider.send_keys(Keys.ARROW_RIGHT * 40)  # 40 key presses, in one WebDriver call
     state = page.execute_script("return exopinExplorer.state()")
     assert state["m_ankle"] > 1.5
     assert float(page.find_element("id", "box-m_ankle").get_attribute("value")) == pytest.approx(state["m_ankle"])
@@ -166,10 +165,8 @@ def test_bad_values_clamped_or_refused(page):
 
     box = page.find_element("id", "box-m_knee")
     d0 = _path(page, "torque_rms", "hip")
-    def type_in(text: str) -> None:
-        box.send_keys(Keys.CONTROL, "a")
-        box.send_keys(Keys.BACKSPACE)
-        box.send_keys(text + Keys.ENTER)
+    def type_in(text: str) -> None:  # select all, delete, type, Enter (one WebDriver call)
+        box.send_keys(Keys.CONTROL, "a", Keys.NULL, Keys.BACKSPACE, text, Keys.ENTER)
 
     for text in ("NaN", "abc", "", "1e400", "-Infinity"):
         type_in(text)
@@ -355,10 +352,8 @@ def test_gait_bad_values_refused(page):
         assert "\n" not in text
         return text
 
-    for text in ("NaN", "abc", ""):
-        box.send_keys(Keys.CONTROL, "a")
-        box.send_keys(Keys.BACKSPACE)
-        box.send_keys(text + Keys.ENTER)
+    for text in ("NaN", "abc", ""):  # select all, delete, type, Enter (one WebDriver call)
+        box.send_keys(Keys.CONTROL, "a", Keys.NULL, Keys.BACKSPACE, text, Keys.ENTER)
         assert "ratio_ankle" in message() and "not a finite number" in message() and "kept 160" in message()
     assert _gpath(page, "tau", "ankle") == d0
     r = page.execute_script("return exopinExplorer.gaitSet('m_ankle', 40)")

@@ -510,14 +510,14 @@ def _look(driver, url: str) -> dict:
                           "viewer.set_dirty();")
     time.sleep(0.3)
     background = _shot(driver)
-    driver.execute_script("viewer.scene_tree.find(['meshcat', 'exopin']).object.visible = true; "
-                          "viewer.set_dirty();")
-    resources = driver.execute_script("return performance.getEntriesByType('resource').map(e => e.name)")
+    # one round trip (each waits for a frame of the software-rendered animation)
+    after = driver.execute_script("viewer.scene_tree.find(['meshcat', 'exopin']).object.visible = true; "
+                                  "viewer.set_dirty(); return {duration: viewer.animator.duration, "
+                                  "resources: performance.getEntriesByType('resource').map(e => e.name)}")
     errors = [e["message"] for e in driver.get_log("browser") if e["level"] == "SEVERE"
               and "favicon.ico" not in e["message"]]
     return {"a": a, "b": b, "background": background, "anim_dt": t1 - t0, "wall_dt": w1 - w0,
-            "duration": driver.execute_script("return viewer.animator.duration"),
-            "resources": resources, "errors": errors}
+            "duration": after["duration"], "resources": after["resources"], "errors": errors}
 
 
 def _leg_region(shot: np.ndarray, background: np.ndarray) -> np.ndarray:
