@@ -25,6 +25,8 @@ from exopin.leg.model import load_model
 from exopin.dynamics.trajectory import PaperSwing
 from exopin.leg.urdf import render_urdf
 
+from conftest import exopin_main
+
 REPO = Path(__file__).resolve().parents[2]
 SRC = REPO / "src"
 OMEGA = 4.0
@@ -278,8 +280,8 @@ def test_write_swing_html_is_atomic_and_checks_the_path(swing, tmp_path):
 
 def test_cli_view_writes_a_page(tmp_path):
     out = tmp_path / "swing.html"
-    r = _cli("view", "--omega", "4", "--samples", "32", "-o", str(out))
-    assert r.returncode == 0, r.stderr
+    r = exopin_main(["view", "--omega", "4", "--samples", "32", "-o", str(out)], tmp_path)  # in this process
+    assert r.returncode == 0, r.stderr.decode()
     cmds = viz.page_commands(out.read_text(encoding="utf-8"))
     assert _animation(cmds)["options"]["repetitions"] == math.inf
 
