@@ -1,18 +1,14 @@
 """The explorer page in headless Chromium (selenium), opened from file:// with the network cut.
 
-The browser is set up as in tests/viewer/test_viz.py; in addition every host name
-resolves to nothing (``--host-resolver-rules``), and a script injected before the
-page runs records uncaught errors and rejected promises.
+The browser is the session's headless Chromium of tests/browser_support.py (shared with
+tests/viewer/test_viz.py; every host name but the loopback resolves to nothing), on a fresh
+blank page for each test; a script injected before each page runs records uncaught errors and
+rejected promises.
 """
 
 from __future__ import annotations
 
-import os
-import shutil
-import subprocess
-import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,44 +23,25 @@ from test_explorer import close, random_params
 
 pytestmark = pytest.mark.slow
 
-REPO = Path(__file__).resolve().parents[2]
-CHROMIUM = "/usr/bin/chromium"
-CHROMEDRIVER = "/usr/bin/chromedriver"
-CHROMIUM_FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                  "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE localhost", "--window-size=1200,900")
+WINDOW = (1200, 900)
+"""Size of the browser window [px]."""
 ERROR_PROBE = ("window.__errors = [];"
                "window.addEventListener('error', function (e) { window.__errors.push(String(e.message)); });"
                "window.addEventListener('unhandledrejection', function (e) { window.__errors.push(String(e.reason)); });")
 
-
-def _have_chromium() -> bool:
-    return shutil.which(CHROMIUM) is not None and shutil.which(CHROMEDRIVER) is not None
+pytest_plugins = ["browser_support"]  # the session's headless Chromium, shared with tests/viewer
 
 
-@pytest.fixture(scope="module")
-def browser():
-    """Headless Chromium through chromedriver (installed by tools/install_chromium.sh if missing)."""
-    if not _have_chromium() and os.geteuid() == 0:
-        subprocess.run(["bash", str(REPO / "tools" / "install_chromium.sh")], capture_output=True, timeout=900)
-    if not _have_chromium():
-        pytest.skip("chromium/chromedriver cannot be installed here (run tools/install_chromium.sh)")
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
+@pytest.fixture
+def browser(chromium):
+    """The session's headless Chromium on a fresh blank page, :data:`ERROR_PROBE` run before every
+    document this test loads."""
+    from browser_support import blank
 
-    profile = tempfile.mkdtemp(prefix="exopin-chromium-")
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = CHROMIUM
-    for flag in (*CHROMIUM_FLAGS, f"--user-data-dir={profile}"):
-        opts.add_argument(flag)
-    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
-    driver.execute_cdp_cmd("Page.addScriptToEvaluateOnNewDocument", {"source": ERROR_PROBE})
-    try:
-        yield driver
-    finally:
-        driver.quit()
-        shutil.rmtree(profile, ignore_errors=True)
+    driver = blank(chromium, *WINDOW)
+    probe = driver.execute_cdp_cmd("Page.addScriptToEvaluateOnNewDocument", {"source": ERROR_PROBE})
+    yield driver
+    driver.execute_cdp_cmd("Page.removeScriptToEvaluateOnNewDocument", {"identifier": probe["identifier"]})
 
 
 @pytest.fixture(scope="module")
@@ -132,8 +109,7 @@ def test_slider_moves_curves(page):
     curves0 = page.execute_script("return exopinExplorer.curves()")
     slider = page.find_element("id", "slider-m_ankle")
     slider.click()
-    for _ in range(40):
-        slider.send_keys(Keys.ARROW_RIGHT)
+    slider.send_keys(Keys.ARROW_RIGHT * 40)  # 40 key presses, in one WebDriver call
     state = page.execute_script("return exopinExplorer.state()")
     assert state["m_ankle"] > 1.5
     assert float(page.find_element("id", "box-m_ankle").get_attribute("value")) == pytest.approx(state["m_ankle"])
@@ -189,10 +165,8 @@ def test_bad_values_clamped_or_refused(page):
 
     box = page.find_element("id", "box-m_knee")
     d0 = _path(page, "torque_rms", "hip")
-    def type_in(text: str) -> None:
-        box.send_keys(Keys.CONTROL, "a")
-        box.send_keys(Keys.BACKSPACE)
-        box.send_keys(text + Keys.ENTER)
+    def type_in(text: str) -> None:  # select all, delete, type, Enter (one WebDriver call)
+        box.send_keys(Keys.CONTROL, "a", Keys.NULL, Keys.BACKSPACE, text, Keys.ENTER)
 
     for text in ("NaN", "abc", "", "1e400", "-Infinity"):
         type_in(text)
@@ -378,10 +352,8 @@ def test_gait_bad_values_refused(page):
         assert "\n" not in text
         return text
 
-    for text in ("NaN", "abc", ""):
-        box.send_keys(Keys.CONTROL, "a")
-        box.send_keys(Keys.BACKSPACE)
-        box.send_keys(text + Keys.ENTER)
+    for text in ("NaN", "abc", ""):  # select all, delete, type, Enter (one WebDriver call)
+        box.send_keys(Keys.CONTROL, "a", Keys.NULL, Keys.BACKSPACE, text, Keys.ENTER)
         assert "ratio_ankle" in message() and "not a finite number" in message() and "kept 160" in message()
     assert _gpath(page, "tau", "ankle") == d0
     r = page.execute_script("return exopinExplorer.gaitSet('m_ankle', 40)")

@@ -6,11 +6,9 @@ import io
 import math
 import os
 import re
-import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 import urllib.request
 from pathlib import Path
@@ -27,16 +25,17 @@ from exopin.leg.model import load_model
 from exopin.dynamics.trajectory import PaperSwing
 from exopin.leg.urdf import render_urdf
 
+from conftest import exopin_main
+
 REPO = Path(__file__).resolve().parents[2]
 SRC = REPO / "src"
 OMEGA = 4.0
 N = 48
 
-CHROMIUM = "/usr/bin/chromium"
-CHROMEDRIVER = "/usr/bin/chromedriver"
-CHROMIUM_FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                  "--enable-unsafe-swiftshader", "--window-size=800,560")
+WINDOW = (800, 560)
+"""Size of the browser window [px] (the page's viewport: 800 x 417)."""
+
+pytest_plugins = ["browser_support"]  # the session's headless Chromium, shared with tests/explorer
 
 
 # -- fixtures ----------------------------------------------------------------------------
@@ -281,8 +280,8 @@ def test_write_swing_html_is_atomic_and_checks_the_path(swing, tmp_path):
 
 def test_cli_view_writes_a_page(tmp_path):
     out = tmp_path / "swing.html"
-    r = _cli("view", "--omega", "4", "--samples", "32", "-o", str(out))
-    assert r.returncode == 0, r.stderr
+    r = exopin_main(["view", "--omega", "4", "--samples", "32", "-o", str(out)], tmp_path)  # in this process
+    assert r.returncode == 0, r.stderr.decode()
     cmds = viz.page_commands(out.read_text(encoding="utf-8"))
     assert _animation(cmds)["options"]["repetitions"] == math.inf
 
@@ -473,31 +472,12 @@ def test_cli_serve_duration_ends_by_itself():
 
 # -- a real browser -----------------------------------------------------------------------------
 
-def _have_chromium() -> bool:
-    return shutil.which(CHROMIUM) is not None and shutil.which(CHROMEDRIVER) is not None
+@pytest.fixture
+def browser(chromium):
+    """The session's headless Chromium (tests/browser_support.py) on a fresh blank page."""
+    from browser_support import blank
 
-
-@pytest.fixture(scope="module")
-def browser():
-    """Headless Chromium through chromedriver (installed by tools/install_chromium.sh if missing)."""
-    if not _have_chromium() and os.geteuid() == 0:
-        subprocess.run(["bash", str(REPO / "tools" / "install_chromium.sh")], capture_output=True, timeout=900)
-    if not _have_chromium():
-        pytest.skip("chromium/chromedriver cannot be installed here (run tools/install_chromium.sh)")
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
-
-    profile = tempfile.mkdtemp(prefix="exopin-chromium-")
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = CHROMIUM
-    for flag in (*CHROMIUM_FLAGS, f"--user-data-dir={profile}"):
-        opts.add_argument(flag)
-    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
-    try:
-        yield driver
-    finally:
-        driver.quit()
-        shutil.rmtree(profile, ignore_errors=True)
+    return blank(chromium, *WINDOW)
 
 
 def _shot(driver) -> np.ndarray:
@@ -532,14 +512,14 @@ def _look(driver, url: str) -> dict:
                           "viewer.set_dirty();")
     time.sleep(0.3)
     background = _shot(driver)
-    driver.execute_script("viewer.scene_tree.find(['meshcat', 'exopin']).object.visible = true; "
-                          "viewer.set_dirty();")
-    resources = driver.execute_script("return performance.getEntriesByType('resource').map(e => e.name)")
+    # one round trip (each waits for a frame of the software-rendered animation)
+    after = driver.execute_script("viewer.scene_tree.find(['meshcat', 'exopin']).object.visible = true; "
+                                  "viewer.set_dirty(); return {duration: viewer.animator.duration, "
+                                  "resources: performance.getEntriesByType('resource').map(e => e.name)}")
     errors = [e["message"] for e in driver.get_log("browser") if e["level"] == "SEVERE"
               and "favicon.ico" not in e["message"]]
     return {"a": a, "b": b, "background": background, "anim_dt": t1 - t0, "wall_dt": w1 - w0,
-            "duration": driver.execute_script("return viewer.animator.duration"),
-            "resources": resources, "errors": errors}
+            "duration": after["duration"], "resources": after["resources"], "errors": errors}
 
 
 def _leg_region(shot: np.ndarray, background: np.ndarray) -> np.ndarray:
