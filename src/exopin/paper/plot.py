@@ -68,6 +68,7 @@ def draw(data: FigureData, config: StudyConfig) -> Figure:
             ax.set_ylabel(LABELS[metric])
             ax.set_title(f"({panel.letter}) {JOINT_TITLES[panel.joint]}", loc="left")
             ax.set_xlim(w[0], w[-1])
+            style.value_ticks(ax.yaxis)
             if panel.quantity == "db":
                 ax.axhline(0.0, color="0.6", lw=0.8)
         # one legend for the figure, below the panels: the cases, then both markers
@@ -101,6 +102,7 @@ def _draw_minfreq(data: FigureData) -> Figure:
         ax.set_xlabel("factor R")
         ax.set_ylabel(r"$\omega$ of minimum magnitude torque [rad/s]")
         ax.set_title(f"({'ab'[j]}) {joint}", loc="left")
+        style.value_ticks(ax.yaxis)
         ax.legend(fontsize=7.5, loc="upper right")  # not "best": its search costs more than the plot
     style.fixed_layout(fig, 1, 2)
     return fig

@@ -77,6 +77,19 @@ def new_figure(**kwargs: Any) -> Figure:
     return Figure(**kwargs)
 
 
+VALUE_TICKS = 5
+"""Most intervals between the value (y) ticks of a panel: its tick labels and grid lines are
+the costliest artists to draw, and more than five add nothing to a curve's reading."""
+
+
+def value_ticks(axis, nbins: int = VALUE_TICKS) -> None:
+    """Put at most ``nbins`` + 1 round ticks (steps of 1, 2, 2.5 or 5 times a power of ten) on
+    ``axis`` (e.g. ``ax.yaxis``)."""
+    from matplotlib.ticker import MaxNLocator
+
+    axis.set_major_locator(MaxNLocator(nbins=nbins, steps=[1, 2, 2.5, 5, 10]))
+
+
 def fixed_layout(fig: Figure, rows: int, cols: int, *, left: float = 0.75, right: float = 0.15,
                  top: float = 0.3, bottom: float = 0.5, wgap: float = 0.85, hgap: float = 0.8) -> None:
     """Place ``fig``'s ``rows x cols`` grid of axes by margins and gaps in inches.
