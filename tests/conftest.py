@@ -17,6 +17,11 @@
 
 The tests folder is put on ``sys.path`` so that test modules can import the
 oracle (``import oracle as cf``) under any pytest import mode.
+
+Compiled modules are cached (``__pycache__``) even where the environment sets
+``PYTHONDONTWRITEBYTECODE``: every xdist worker, ``exopin`` subprocess and notebook kernel of
+the run would otherwise compile exopin's modules, and pytest rewrite and compile every test
+module, again (about 8 s of CPU per worker on this machine's 2 cores).
 """
 
 from __future__ import annotations
@@ -30,6 +35,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+sys.dont_write_bytecode = False
+os.environ.pop("PYTHONDONTWRITEBYTECODE", None)  # the processes the tests start, too
 
 TESTS = Path(__file__).resolve().parent
 if str(TESTS) not in sys.path:
