@@ -11,7 +11,9 @@
 * ``quick_runs``: two quick ``exopin reproduce`` runs (:data:`QUICK_REPRODUCE`), separate
   processes in parallel, made once per test run and shared by every test (and xdist worker)
   that reads them (:func:`shared_folder`); tests that change a run's files work on a copy.
-* ``full_study``: one default library run of the whole study, made and shared the same way.
+* ``readme_main_job``: the README's main job (``exopin reproduce -o out --freeswing``, a real
+  process), run once per test run and shared the same way; ``full_study``: its output folder,
+  the whole study (200 frequencies, sensitivity tables, free-swing section).
 * ``exopin_main(argv, cwd)``: ``exopin argv`` through ``exopin.cli.main`` in this process (no
   Python start-up), stdout and stderr captured as bytes, for tests not about a real process.
 
@@ -27,6 +29,7 @@ import subprocess
 import sys
 import warnings
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pytest
@@ -279,21 +282,55 @@ def quick_runs(tmp_path_factory) -> tuple[Path, Path]:
     return root / "a" / "first_run", root / "b" / "second"
 
 
-FULL_STUDY_COMMAND = "exopin reproduce -o OUTDIR"
-"""The command line :func:`full_study` records in its report."""
+class MainJob(NamedTuple):
+    """The README's main job as run by :func:`readme_main_job`."""
+
+    folder: Path
+    """Its working directory (the README's ``out/`` in it)."""
+    command: str
+    """The command run (the README's line, its set-up steps left out, ``.venv/bin/`` dropped)."""
+    result: dict
+    """:func:`test_readme.run_group`'s record: commands run, failures (command, exit status, stderr)."""
 
 
 @pytest.fixture(scope="session")
-def full_study(tmp_path_factory) -> Path:
-    """One default run of the library, ``exopin.paper.reproduce(out)``: 200 frequencies, the
-    sensitivity tables and the m_knee range, the report recording :data:`FULL_STUDY_COMMAND`.
-
-    Shared by the whole run (:func:`shared_folder`): read it, or copy it before a change.
+def readme_main_job(tmp_path_factory) -> MainJob:
+    """The README's main job (its first bash block, ``exopin reproduce -o out --freeswing``), run
+    as ``test_every_readme_command_runs[main-job]`` of tests/test_readme.py runs it
+    (:func:`test_readme.run_group`: real processes, the console script of this interpreter on
+    ``PATH``), once per test run and shared (:func:`shared_folder`); a failing command is recorded,
+    not raised, so the README test reports it (and :func:`full_study` refuses the folder).
     """
-    def make(root: Path) -> None:
-        from exopin.paper import reproduce
+    import json
 
-        paths = reproduce(root / "out", progress=False, command=FULL_STUDY_COMMAND)
-        assert all(p.is_file() for p in paths.values())
+    import test_readme
 
-    return shared_folder(tmp_path_factory, "full_study", make) / "out"
+    def make(folder: Path) -> None:
+        result = test_readme.run_group(test_readme.MAIN_JOB, folder, Path(sys.executable).parent)
+        (folder.parent / f"{folder.name}.json").write_text(json.dumps(result), encoding="utf-8")
+
+    folder = shared_folder(tmp_path_factory, "readme_main_job", make)
+    runs = [p for p in (test_readme.runnable(*c)[0]
+                        for c in test_readme.readme_commands(blocks=test_readme.GROUPS[test_readme.MAIN_JOB])) if p]
+    result = json.loads((folder.parent / f"{folder.name}.json").read_text(encoding="utf-8"))
+    return MainJob(folder, " && ".join(runs), result)
+
+
+FULL_STUDY_COMMAND = "exopin reproduce -o OUTDIR --freeswing"
+"""The command line :func:`full_study` records in its report (the README's main job)."""
+
+
+@pytest.fixture(scope="session")
+def full_study(readme_main_job) -> Path:
+    """The output folder of the README's main job (:func:`readme_main_job`), ``exopin reproduce -o out
+    --freeswing``: 200 frequencies, the sensitivity tables, the m_knee range and the free-swing
+    section, the report recording :data:`FULL_STUDY_COMMAND`.
+
+    Shared by the whole run: read it, or copy it before a change.
+    """
+    job = readme_main_job
+    assert not job.result["failures"], "the README's main job failed:\n" + "\n".join(job.result["failures"])
+    words = job.command.split()
+    recorded = " ".join("OUTDIR" if prev == "-o" else w for prev, w in zip(["", *words], words))
+    assert recorded == FULL_STUDY_COMMAND, f"the README's main job is now {job.command!r}: update FULL_STUDY_COMMAND"
+    return job.folder / "out"

@@ -40,11 +40,13 @@ def fenced_blocks(text: str, lang: str) -> list[str]:
     return re.findall(rf"^```{lang}\n(.*?)^```", text, flags=re.S | re.M)
 
 
-GROUPS = {"main-job": (0,), "design-and-view": (1, 2, 3, 5, 6, 8, 9), "map": (4,), "engines": (7,),
+MAIN_JOB = "main-job"
+"""The group of the main job (the first bash block)."""
+GROUPS = {MAIN_JOB: (0,), "design-and-view": (1, 2, 3, 5, 6, 8, 9), "map": (4,), "engines": (7,),
           "gait": (10,), "identify-and-child": (11, 12)}
 """The README's bash blocks (by index), in groups that each run in a folder of their own (so the
 groups can run side by side); a block's commands run in order, later ones reading earlier outputs."""
-PROMISED = {"main-job": ("out/report.html", "out/claims.csv"),
+PROMISED = {MAIN_JOB: ("out/report.html", "out/claims.csv"),
             "design-and-view": ("leg.urdf", "variants/index.csv", "grid_variants/index.csv", "swing.html"),
             "map": ("map.csv", "map_optimum.csv", "map.png"), "engines": ("diff.csv", "validate.md"),
             "gait": (), "identify-and-child": ("id.urdf",)}
@@ -144,11 +146,10 @@ def test_readme_groups_cover_every_bash_block_once():
     assert set(PROMISED) == set(GROUPS)
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("group", list(GROUPS))
-def test_every_readme_command_runs(group, tmp_path, exopin_exe):
-    exe_dir = Path(exopin_exe).parent
-    _inputs(tmp_path, exe_dir)
+def run_group(group: str, folder: Path, exe_dir: Path) -> dict:
+    """Run the README commands of ``group`` in ``folder`` (filled by :func:`_inputs` first), as the
+    test does: ``{"ran": commands run, "failures": [...], "left_out": [...]}``."""
+    _inputs(folder, exe_dir)
     env = dict(os.environ)
     env.pop("PYTHONWARNINGS", None)
     env["PATH"] = f"{exe_dir}{os.pathsep}{env.get('PATH', '')}"
@@ -161,18 +162,32 @@ def test_every_readme_command_runs(group, tmp_path, exopin_exe):
         if part is None:
             continue
         words = shlex.split(part)
-        if group != "main-job" and words[0] == "exopin" and "&&" not in words:
-            r = exopin_main(words[1:], tmp_path)  # in this process: no Python start-up per command
+        if group != MAIN_JOB and words[0] == "exopin" and "&&" not in words:
+            r = exopin_main(words[1:], folder)  # in this process: no Python start-up per command
         else:  # the main job as a real process, as a user runs it
-            r = subprocess.run(["bash", "-c", part], cwd=tmp_path, env=env, capture_output=True, timeout=900,
+            r = subprocess.run(["bash", "-c", part], cwd=folder, env=env, capture_output=True, timeout=900,
                                stdin=subprocess.DEVNULL)
         ran += 1
         if r.returncode != 0:
             failures.append(f"{part}\n  exit {r.returncode}: {r.stderr.decode(errors='replace').strip()[-800:]}")
-    assert not failures, "README commands that fail:\n" + "\n".join(failures)
-    assert ran >= len(GROUPS[group])
+    return {"ran": ran, "failures": failures, "left_out": left_out}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("group", list(GROUPS))
+def test_every_readme_command_runs(group, tmp_path, exopin_exe, request):
+    """Each group's commands in a folder of its own; the main job's is the suite's shared run of it
+    (``readme_main_job`` of tests/conftest.py, which runs it through :func:`run_group` too, once per
+    test run: its output is also the suite's ``full_study``)."""
+    if group == MAIN_JOB:
+        job = request.getfixturevalue("readme_main_job")
+        folder, result = job.folder, job.result
+    else:
+        folder, result = tmp_path, run_group(group, tmp_path, Path(exopin_exe).parent)
+    assert not result["failures"], "README commands that fail:\n" + "\n".join(result["failures"])
+    assert result["ran"] >= len(GROUPS[group])
     for name in PROMISED[group]:  # what the commands promise exists
-        assert (tmp_path / name).is_file(), name
+        assert (folder / name).is_file(), name
 
 
 @pytest.mark.slow

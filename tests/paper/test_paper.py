@@ -14,10 +14,10 @@
   everything, byte for byte as an uninterrupted run;
 * (f) two runs into two folders give byte-identical files.
 
-The quick runs use ``--n-omega 60 --no-sensitivity``; one full default run
-(200 frequencies, sensitivity tables) serves (a) to (c). Both are made once per test run
-and shared with the other modules that read them (``quick_runs`` and ``full_study`` of
-tests/conftest.py: the two quick runs are separate processes of the console script); a
+The quick runs use ``--n-omega 60 --no-sensitivity``; one full default run (200 frequencies,
+sensitivity tables, free-swing section: the README's main job) serves (a) to (c). Both are made
+once per test run and shared with the other modules that read them (``quick_runs`` and
+``full_study`` of tests/conftest.py: separate processes of the console script); a
 test that changes files works on a copy. A further run of the CLI goes through
 ``exopin.cli.main`` in this process (``conftest.exopin_main``) unless it is about the
 console script itself (bad OUTDIR: exit status and stderr).
@@ -81,7 +81,7 @@ def _no_source_date_epoch(monkeypatch):
 
 @pytest.fixture
 def full(full_study) -> Path:
-    """One default run of the library (200 frequencies, with the sensitivity tables; shared, read only)."""
+    """The README's main job (200 frequencies, the sensitivity tables, the free-swing section; shared, read only)."""
     return full_study
 
 

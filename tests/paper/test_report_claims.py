@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import FULL_STUDY_COMMAND
 
 from exopin import __version__
 from exopin.analysis.sweep import evaluate
@@ -23,8 +24,9 @@ PAPER = Path("/work/shared/seeds/000_2ea34611eb38399e.txt")
 
 @pytest.fixture(scope="module")
 def out(full_study) -> Path:
-    """The default run of the library, ``reproduce(folder, command=FULL_STUDY_COMMAND)`` (the
-    ``full_study`` of tests/conftest.py, made once per test run and shared: read only)."""
+    """The README's main job, ``exopin reproduce -o out --freeswing`` (the default study and the
+    free-swing section; the ``full_study`` of tests/conftest.py, made once per test run and shared:
+    read only)."""
     return full_study
 
 
@@ -142,7 +144,7 @@ def test_provenance(out):
     import platform
 
     import numpy
-    for value in (__version__, platform.python_version(), numpy.__version__, "exopin reproduce -o OUTDIR"):
+    for value in (__version__, platform.python_version(), numpy.__version__, FULL_STUDY_COMMAND):
         assert value in sec, value
     assert "git commit" in sec and "SOURCE_DATE_EPOCH" in sec
     assert not re.search(r"20\d\d-\d\d-\d\d", md)  # no date without SOURCE_DATE_EPOCH
