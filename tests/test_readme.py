@@ -2,8 +2,9 @@
 
 The fenced ``bash`` blocks of README.md are parsed line by line and run in order, in
 :data:`GROUPS` of blocks, each group in a temporary folder of its own (the main job as a real
-process; every other single ``exopin`` command through ``exopin.cli.main`` in this process,
-:func:`conftest.exopin_main`) that holds the files they name (``examples/`` copied from the repository,
+process, run once per test run and shared: its output is the suite's ``full_study``, see
+``readme_main_job`` in tests/conftest.py; every other single ``exopin`` command through
+``exopin.cli.main`` in this process, :func:`conftest.exopin_main`) that holds the files they name (``examples/`` copied from the repository,
 ``leg.urdf``-style inputs made by earlier commands or by the fixture below). A command fails
 the test if it exits non-zero. Left out, each for a stated reason:
 
