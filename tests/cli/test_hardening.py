@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import pytest
+from conftest import exopin_main
 
 from exopin.cli import main
 from exopin.io import TMP_PREFIX
@@ -201,8 +202,9 @@ def test_sigkill_leftovers_are_cleaned_by_the_next_run(tmp_path):
         proc.send_signal(signal.SIGKILL)
         proc.wait()
     (out / f"{TMP_PREFIX}{proc.pid}-left.urdf").write_bytes(b"partial")  # as a kill mid-write leaves it
-    # another grid into the same folder: --force replaces the killed run's variants
-    rerun = subprocess.run([EXE, "variants", "--ratio", "50", "-q", "--force", "-o", str(out)], capture_output=True)
+    # another grid into the same folder: --force replaces the killed run's variants (the rerun in
+    # this process: the killed writer is the real process)
+    rerun = exopin_main(["variants", "--ratio", "50", "-q", "--force", "-o", str(out)], tmp_path)
     assert rerun.returncode == 0, rerun.stderr
     assert not [p for p in out.iterdir() if p.name.startswith(TMP_PREFIX)]
 

@@ -7,8 +7,9 @@ Each run is stopped with SIGTERM or SIGKILL once it has written some files. Then
 * after SIGTERM exopin exits with status 143, one line on stderr, and leaves no
   ``.exopin-tmp-*`` file (the SIGTERM handler runs the atomic writer's cleanup);
 * after SIGKILL a temp file may be left; the rerun removes it;
-* the rerun finishes the job: every output is there, and the files that were complete
-  before it were kept (not rewritten: same modification time).
+* the rerun (``exopin.cli.main`` in this process: the killed run is the real process) finishes
+  the job: every output is there, and the files that were complete before it were kept (not
+  rewritten: same modification time).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import time
 from pathlib import Path
 
 import pytest
+from conftest import exopin_main
 
 from exopin.io import TMP_PREFIX
 
@@ -79,7 +81,9 @@ def start_and_kill(argv: list[str], cwd: Path, ready, sig: int) -> tuple[int, st
 
 
 def rerun(argv: list[str], cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([_exe(), *argv], cwd=cwd, env=_env(), capture_output=True, timeout=WAIT, check=False)
+    """``exopin argv`` again, through ``exopin.cli.main`` in this process (:func:`conftest.exopin_main`:
+    what is tested is the folder the killed process left, not the rerun's process)."""
+    return exopin_main(argv, cwd)
 
 
 def check_signal_outcome(sig: int, code: int, err: str, out: Path) -> None:

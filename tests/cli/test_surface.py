@@ -266,20 +266,22 @@ def test_progress_bars_need_no_ipywidgets():
     assert users == []
 
 
+@pytest.mark.slow
 def test_reproduce_verbose_prints_one_line_per_stage(tmp_path, quick_runs):
     """``-v`` without a terminal: one line per stage on stderr; without ``-v``: nothing.
 
-    Both runs (``python -m exopin``, real processes with stderr a pipe) go into a copy of the
-    suite's quick run (``quick_runs`` of tests/conftest.py, the same options but ``-q``): every
-    stage is gone through (each figure checked against the manifest) without redrawing."""
+    Both runs go into a copy of the suite's quick run (``quick_runs`` of tests/conftest.py, the
+    same options but ``-q``; two whole ``reproduce`` runs, hence ``slow``): every stage is gone
+    through (each figure checked against the manifest) without redrawing. The ``-v`` run through
+    ``exopin.cli.main`` in this process (stderr captured, not a terminal), the quiet one
+    as a real process (``python -m exopin``, stderr a pipe: nothing may reach it, not even from C)."""
     import shutil
     import subprocess
     import sys
 
     shutil.copytree(quick_runs[0], tmp_path / "out")
     opts = [o for o in QUICK_REPRODUCE if o != "-q"]
-    r = subprocess.run([sys.executable, "-m", "exopin", "reproduce", *opts, "-v",
-                        "-o", str(tmp_path / "out")], capture_output=True, timeout=600)
+    r = exopin_main(["reproduce", *opts, "-v", "-o", str(tmp_path / "out")], tmp_path)
     assert r.returncode == 0, r.stderr.decode()
     lines = r.stderr.decode().splitlines()  # not a terminal: no bar, one line per stage
     n = len(lines)
