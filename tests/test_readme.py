@@ -192,12 +192,13 @@ def test_every_readme_command_runs(group, tmp_path, exopin_exe, request):
 
 
 @pytest.mark.slow
-def test_readme_python_block_runs(tmp_path, exopin_exe):
-    """Each Python block, in a folder with the files the blocks read (leg.urdf, leg.xml)."""
+def test_readme_python_block_runs(tmp_path):
+    """Each Python block, in a fresh interpreter, in a folder with the files the blocks read
+    (leg.urdf, leg.xml: made through ``exopin.cli.main`` in this process)."""
     blocks = fenced_blocks(README.read_text(encoding="utf-8"), "python")
     assert blocks
     for args in (("urdf", "-o", "leg.urdf"), ("mjcf", "-o", "leg.xml")):
-        r = subprocess.run([exopin_exe, *args], cwd=tmp_path, capture_output=True, timeout=120)
+        r = exopin_main(args, tmp_path)
         assert r.returncode == 0, r.stderr.decode()
     for code in blocks:
         r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, timeout=300,
