@@ -333,4 +333,10 @@ def full_study(readme_main_job) -> Path:
     words = job.command.split()
     recorded = " ".join("OUTDIR" if prev == "-o" else w for prev, w in zip(["", *words], words))
     assert recorded == FULL_STUDY_COMMAND, f"the README's main job is now {job.command!r}: update FULL_STUDY_COMMAND"
-    return job.folder / "out"
+    from exopin.paper import StudyConfig
+    from exopin.paper.reproduce import planned_files
+
+    out = job.folder / "out"
+    missing = [p for p in planned_files(out, StudyConfig(), sensitivity=True, freeswing=True) if not p.is_file()]
+    assert not missing, f"the README's main job did not write {missing}"
+    return out
