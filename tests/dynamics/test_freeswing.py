@@ -208,6 +208,34 @@ def test_transparency_map():
     assert len(fig.axes) >= 4
 
 
+def test_transparency_map_equals_the_modes_of_each_grid_point_one_by_one():
+    """The stacked eigenproblems of the map against modes_from_matrices at each (Je, N), one at a time
+    (under- and overdamped modes, Je = 0 included)."""
+    from exopin.dynamics.linear import linearise, modes_from_matrices
+    from exopin.leg.friction import CSD20
+
+    je = [0.0, 0.01, 0.025, 0.3, 0.74496, 1.5]
+    ratios = [30.0, 60.0, 67.5, 100.0, 160.0, 200.0]
+    tm = transparency_map(EXOROBOWALKER, je=je, ratios=ratios)
+    leg = load_model(EXOROBOWALKER)
+    M, K, _ = linearise(leg)
+    M0 = M - np.diag(leg.model.armature)
+    assert len(tm) == len(je) * len(ratios)
+    overdamped = 0
+    for (n, J), row in zip([(n, J) for n in ratios for J in je], tm.itertuples()):
+        assert (row.ratio, row.je) == (n, J)
+        lm = modes_from_matrices(M0 + J * np.eye(2), K, CSD20.viscous(n) * np.eye(2))
+        for i in range(2):
+            for name, want in (("omega_n", lm.omega_n[i]), ("omega_d", lm.omega_d[i]), ("zeta", lm.zeta[i])):
+                got = getattr(row, f"{name}{i + 1}")
+                if math.isinf(want):
+                    assert got == want, (n, J, name, i)
+                else:
+                    assert got == pytest.approx(want, rel=1e-12, abs=1e-300), (n, J, name, i)
+        overdamped += int(not lm.oscillatory.all())
+    assert 0 < overdamped < len(tm)  # the grid has both kinds of mode
+
+
 def test_plot_swing_and_animation_frames():
     sw = free_swing(IDEAL, 10.0, duration=1.0)
     fig = plot_swing(sw, linear_modes(IDEAL))

@@ -16,7 +16,7 @@ from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.leg.model import LegModel, as_leg
 from exopin.checks import check_number
 from exopin.dynamics.forward import FreeSwing, MAX_SPACING_CHANGE, free_swing, release_state
-from exopin.dynamics.linear import LinearModes, modes_from_matrices, linear_modes, linearise
+from exopin.dynamics.linear import LinearModes, linear_modes, linearise
 
 _check = partial(check_number, error=SimulationError)
 
@@ -323,23 +323,102 @@ def transparency_map(leg: LegModel | LegDesign | str | None = None, je=None, rat
         raise SimulationError("je: must be finite numbers >= 0 kg m^2")
     M, K, _ = linearise(leg)
     M0 = M - np.diag(np.asarray(leg.model.armature, dtype=float))
-    rows = []
-    brk = {}
-    for n in ratios:
-        tc = law.coulomb(float(n))
-        brk[float(n)] = breakaway_angle(leg, np.full(leg.nv, tc))
-    for n in ratios:
-        b = law.viscous(float(n))
-        tc = law.coulomb(float(n))
-        for J in je:
-            lm = modes_from_matrices(M0 + np.eye(leg.nv) * J, K, np.eye(leg.nv) * b)
-            row = {"je": float(J), "ratio": float(n), "b": b, "tau_c": tc,
-                   "je_eq1": rotor * float(n) ** 2}
-            for i in range(leg.nv):
-                row[f"omega_n{i + 1}"] = float(lm.omega_n[i])
-                row[f"omega_d{i + 1}"] = float(lm.omega_d[i])
-                row[f"zeta{i + 1}"] = float(lm.zeta[i])
-            row["breakaway_deg"] = brk[float(n)]
-            row["moves"] = bool(release_deg > brk[float(n)])
-            rows.append(row)
-    return pd.DataFrame(rows)
+    nv, nj = leg.nv, len(je)
+    b = [law.viscous(float(n)) for n in ratios]
+    tc = [law.coulomb(float(n)) for n in ratios]
+    brk = [breakaway_angle(leg, np.full(nv, c)) for c in tc]
+    # one stacked problem per grid point, N outer and Je inner (the rows' order)
+    jes = np.tile(je, len(ratios))
+    eye = np.eye(nv)
+    omega_n, omega_d, zeta = stacked_modes(M0[None] + eye[None] * jes[:, None, None], K,
+                                           eye[None] * np.repeat(b, nj)[:, None, None])
+    cols = {"je": jes, "ratio": np.repeat(ratios, nj), "b": np.repeat(b, nj), "tau_c": np.repeat(tc, nj),
+            "je_eq1": np.repeat([rotor * float(n) ** 2 for n in ratios], nj)}
+    for i in range(nv):
+        cols[f"omega_n{i + 1}"] = omega_n[:, i]
+        cols[f"omega_d{i + 1}"] = omega_d[:, i]
+        cols[f"zeta{i + 1}"] = zeta[:, i]
+    cols["breakaway_deg"] = np.repeat(brk, nj)
+    cols["moves"] = release_deg > cols["breakaway_deg"]
+    return pd.DataFrame(cols)
+
+
+def _pairings(items: list[int]):
+    """Every way to split ``items`` (an even number) into unordered pairs, as lists of pairs."""
+    if not items:
+        yield []
+        return
+    a = items[0]
+    for k in range(1, len(items)):
+        rest = items[1:k] + items[k + 1:]
+        for p in _pairings(rest):
+            yield [(a, items[k])] + p
+
+
+def stacked_modes(M: np.ndarray, K: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""``omega_n, omega_d, zeta`` (each ``(count, n)``) of ``M[k] qdd + B[k] qd + K q = 0`` for a stack of problems.
+
+    The same modes as :func:`~exopin.dynamics.linear.modes_from_matrices` applied to each
+    ``(M[k], K, B[k])`` (tests: 1e-12 relative), every step on the whole stack at once:
+    the undamped frequencies from ``K v = omega^2 M v`` reduced by the Cholesky factor
+    ``M = L L^T`` to the symmetric ``L^-1 K L^-T`` (``numpy.linalg.eigh``); the damped
+    eigenvalues of ``A = [[0, I], [-M^-1 K, -M^-1 B]]`` (``numpy.linalg.eig``), paired with
+    the undamped modes by the largest total share of each pair's position part in its mode's
+    shape over every admissible pairing (a complex eigenvalue with its conjugate), as
+    ``modes_from_matrices`` pairs them.
+
+    Args:
+        M: mass matrices, shape ``(count, n, n)``, symmetric positive definite.
+        K: the stiffness, ``(n, n)`` or ``(count, n, n)``, symmetric.
+        B: damping matrices, ``(count, n, n)``.
+    """
+    import itertools
+
+    M = np.asarray(M, dtype=float)
+    count, n = M.shape[0], M.shape[1]
+    K = np.broadcast_to(np.asarray(K, dtype=float), M.shape)
+    B = np.asarray(B, dtype=float)
+    try:
+        Linv = np.linalg.inv(np.linalg.cholesky(M))
+    except np.linalg.LinAlgError:
+        raise SimulationError("linear modes: the mass matrix is not positive definite") from None
+    LinvT = np.swapaxes(Linv, 1, 2)
+    C = Linv @ K @ LinvT
+    w2, Y = np.linalg.eigh(0.5 * (C + np.swapaxes(C, 1, 2)))
+    shapes = LinvT @ Y  # columns M-orthonormal
+    omega_n = np.sqrt(np.clip(w2, 0.0, None))
+    Minv = np.linalg.inv(M)
+    A = np.zeros((count, 2 * n, 2 * n))
+    A[:, :n, n:] = np.eye(n)
+    A[:, n:, :n] = -Minv @ K
+    A[:, n:, n:] = -Minv @ B
+    ev, V = np.linalg.eig(A)
+    ev, V = ev.astype(complex), V.astype(complex)
+    c = np.swapaxes(shapes, 1, 2) @ M @ V[:, :n, :]  # (count, modes, eigen)
+    share = np.abs(c) ** 2
+    share = share / np.maximum(share.sum(axis=1, keepdims=True), 1e-300)
+    cplx = np.abs(ev.imag) > 1e-12 * np.maximum(np.abs(ev), 1.0)
+    best = np.full(count, -np.inf)
+    chosen = np.zeros((count, n, 2), dtype=int)  # per mode, the indices of its pair
+    for p in _pairings(list(range(2 * n))):
+        ok = np.ones(count, dtype=bool)
+        for a, b in p:
+            ok &= ~((cplx[:, a] | cplx[:, b])
+                    & (np.abs(ev[:, a] - np.conj(ev[:, b])) > 1e-8 * np.maximum(np.abs(ev[:, a]), 1.0)))
+        for perm in itertools.permutations(range(n)):
+            score = sum(share[:, m, a] + share[:, m, b] for (a, b), m in zip(p, perm))
+            take = ok & (score > best + 1e-12)
+            best = np.where(take, score, best)
+            for (a, b), m in zip(p, perm):
+                chosen[take, m] = (a, b)
+    if not np.all(np.isfinite(best)):  # not reachable for real matrices
+        raise SimulationError("linear modes: cannot pair the state-matrix eigenvalues")
+    pairs = np.take_along_axis(ev[:, None, :], chosen, axis=2)  # (count, modes, 2)
+    first = np.where(pairs[..., 0].imag >= pairs[..., 1].imag, pairs[..., 0], pairs[..., 1])
+    prod = np.real(pairs[..., 0] * pairs[..., 1])
+    wn_d = np.sqrt(np.clip(prod, 0.0, None))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        zeta = np.where(wn_d > 0, -np.real(pairs[..., 0] + pairs[..., 1]) / (2 * wn_d), np.inf)
+    zeta = np.where(np.abs(zeta) < 1e-14, 0.0, zeta)
+    omega_d = np.where(zeta < 1.0, np.abs(first.imag), 0.0)
+    return omega_n, omega_d, zeta
