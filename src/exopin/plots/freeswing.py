@@ -38,8 +38,10 @@ def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXO
     je = np.sort(table["je"].unique())
     nn = np.sort(table["ratio"].unique())
     t = table.set_index(["je", "ratio"]).sort_index()
-    fig = style.new_figure(figsize=(11, 8.5), constrained_layout=True)
+    fig = style.new_figure(figsize=(11, 8.5))
     axes = fig.subplots(2, 2)
+    # fixed margins, no layout pass: the gaps hold the colour bars' labels and the panel titles
+    style.fixed_layout(fig, 2, 2, left=0.75, right=0.75, top=0.3, bottom=0.5, wgap=1.55, hgap=0.85)
     first_n = t.xs(nn[0], level="ratio")
     for i, axp in enumerate(axes[0]):
         Z = t[f"omega_d{i + 1}"].unstack("ratio").reindex(index=je, columns=nn).to_numpy(dtype=float)
@@ -103,8 +105,9 @@ def plot_transparency_map(table: pd.DataFrame, *, design: LegDesign | None = EXO
 def plot_swing(swing: FreeSwing, modes: LinearModes | None = None, *, title: str | None = None
                ) -> matplotlib.figure.Figure:
     """Time response of a free swing: angles, velocities, and the energy balance."""
-    fig = style.new_figure(figsize=(9, 8), constrained_layout=True)
+    fig = style.new_figure(figsize=(9, 8))
     axes = fig.subplots(3, 1, sharex=True)
+    style.fixed_layout(fig, 3, 1, left=0.85, right=0.15, top=0.6, bottom=0.5, hgap=0.15)  # no layout pass
     for i, n in enumerate(swing.joint_names):
         axes[0].plot(swing.t, np.degrees(swing.q[:, i]), label=n)
         axes[1].plot(swing.t, swing.qd[:, i], label=n)
@@ -129,7 +132,7 @@ def plot_swing(swing: FreeSwing, modes: LinearModes | None = None, *, title: str
     sub = f"release {np.degrees(np.array(s.get('q0', [0, 0]))).round(2).tolist()} deg; friction: {fric or 'off'}"
     if modes is not None:
         sub += "; linearised omega_d = " + ", ".join(f"{w:.3g}" for w in modes.omega_d) + " rad/s"
-    fig.suptitle(f"{head}\n{sub}", fontsize=10)
+    fig.suptitle(f"{head}\n{sub}", fontsize=10, y=1.0 - 0.08 / fig.get_figheight(), va="top")
     return fig
 
 
