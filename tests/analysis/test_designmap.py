@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import run_exopin
+from conftest import exopin_main, run_exopin
 
 XS = np.array([40.0, 90.0, 160.0])
 YS = np.array([0.5, 1.0, 2.0, 3.0])
@@ -147,29 +147,36 @@ def test_ratios_outside_the_paper_warn_once():
     assert msg.startswith("design map: hip_ratio: gear ratio 25 is outside 30...200") and "distinct warnings" in msg
 
 
-def test_plot_png_and_svg(tmp_path, small_map):
+@pytest.fixture(scope="module")
+def small_map_png(small_map, tmp_path_factory):
+    """The PNG bytes of the small map's default figure (drawn once for the tests below)."""
+    from exopin.plots.designmap import plot_design_map
+
+    return plot_design_map(small_map, tmp_path_factory.mktemp("png") / "m.png").read_bytes()
+
+
+def test_plot_png_and_svg(tmp_path, small_map, small_map_png):
     from exopin.plots.designmap import plot_design_map
     from exopin.exceptions import OutputError
 
-    png = plot_design_map(small_map, tmp_path / "m.png")
     svg = plot_design_map(small_map, tmp_path / "m.svg", omegas=[3.4, 9.0])
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert small_map_png[:8] == b"\x89PNG\r\n\x1a\n"
     text = svg.read_text()
     assert text.lstrip().startswith("<?xml") and "optimum" in text
-    again = plot_design_map(small_map, tmp_path / "m2.png")
-    assert again.read_bytes() == png.read_bytes()  # deterministic bytes
     with pytest.raises(OutputError, match="plot: must end in .png or .svg"):
         plot_design_map(small_map, tmp_path / "m.pdf")
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.png", "m.svg", "m2.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.svg"]
 
 
-def test_plot_from_a_csv_read_back(tmp_path, small_map):
+def test_plot_from_a_csv_read_back(tmp_path, small_map, small_map_png):
+    """The table read back from its CSV draws the same bytes as the table itself (the CSV keeps
+    every value, and the figure is deterministic)."""
     from exopin.plots.designmap import plot_design_map
     from exopin.io import write_table
 
     write_table(small_map, tmp_path / "map.csv")
     back = pd.read_csv(tmp_path / "map.csv")
-    assert plot_design_map(back, tmp_path / "back.png").is_file()
+    assert plot_design_map(back, tmp_path / "back.png").read_bytes() == small_map_png
 
 
 # -- the command --------------------------------------------------------------------------------
@@ -189,10 +196,10 @@ def test_cli_map_writes_table_optimum_and_figure(tmp_path, exopin_exe, small_map
     assert len(opt) == 10 and set(opt["joint"]) == {"hip", "knee"}
 
 
-def test_cli_map_to_stdout_with_ranges_units_and_svg(tmp_path, exopin_exe):
-    r = run_exopin(exopin_exe, "map", "--x", "thigh=300mm:500mm:3", "--y", "ratio=40:160:3:log",
-                   "--n-omega", "2", "--samples", "16", "--metric", "torque_rms", "--plot", "fig.svg",
-                   "--no-friction", "-q", cwd=tmp_path)
+def test_cli_map_to_stdout_with_ranges_units_and_svg(tmp_path):
+    r = exopin_main(["map", "--x", "thigh=300mm:500mm:3", "--y", "ratio=40:160:3:log", "--n-omega", "2",
+                     "--samples", "16", "--metric", "torque_rms", "--plot", "fig.svg", "--no-friction", "-q"],
+                    tmp_path)
     assert r.returncode == 0, r.stderr.decode()
     lines = r.stdout.decode().splitlines()
     assert lines[0] == "thigh,ratio,omega,joint,torque_rms,optimum" and len(lines) == 1 + 3 * 3 * 2 * 2
@@ -216,9 +223,11 @@ def test_cli_map_to_stdout_with_ranges_units_and_svg(tmp_path, exopin_exe):
     (("--x", "ratio=50,80", "--plot", "fig.pdf"), 1, ("plot", ".png or .svg")),
     (("--x", "ratio=50,80", "--metric", "watts"), 2, ("--metric", "invalid choice")),
 ])
-def test_cli_map_errors_are_one_line(tmp_path, exopin_exe, args, status, words):
+def test_cli_map_errors_are_one_line(tmp_path, args, status, words):
+    """In this process (``exopin.cli.main``, as the console script runs it): the exit status, the one
+    line on stderr and no file; the command as a real process is tested above."""
     base = ["map", "--y", "mass_scale=1,2", "--n-omega", "2", "--samples", "16", "-q", "-o", "m.csv"]
-    r = run_exopin(exopin_exe, *base, *args, cwd=tmp_path)
+    r = exopin_main([*base, *args], tmp_path)
     err = r.stderr.decode()
     assert r.returncode == status, err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
