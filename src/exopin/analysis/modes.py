@@ -359,13 +359,13 @@ def stacked_modes(M: np.ndarray, K: np.ndarray, B: np.ndarray) -> tuple[np.ndarr
     r"""``omega_n, omega_d, zeta`` (each ``(count, n)``) of ``M[k] qdd + B[k] qd + K q = 0`` for a stack of problems.
 
     The same modes as :func:`~exopin.dynamics.linear.modes_from_matrices` applied to each
-    ``(M[k], K, B[k])`` (tests: 1e-12 relative), every step on the whole stack at once:
-    the undamped frequencies from ``K v = omega^2 M v`` reduced by the Cholesky factor
-    ``M = L L^T`` to the symmetric ``L^-1 K L^-T`` (``numpy.linalg.eigh``); the damped
-    eigenvalues of ``A = [[0, I], [-M^-1 K, -M^-1 B]]`` (``numpy.linalg.eig``), paired with
-    the undamped modes by the largest total share of each pair's position part in its mode's
-    shape over every admissible pairing (a complex eigenvalue with its conjugate), as
-    ``modes_from_matrices`` pairs them.
+    ``(M[k], K, B[k])``, to the last bit on the transparency map's grid (tests: 1e-12 relative):
+    the undamped frequencies and shapes from ``K v = omega^2 M v`` by ``scipy.linalg.eigh``, as
+    there, once per distinct ``(M, K)`` (the map's M depends on Je only, not on N); the damped
+    eigenvalues of ``A = [[0, I], [-M^-1 K, -M^-1 B]]`` of the whole stack in one
+    ``numpy.linalg.eig``, paired with the undamped modes by the largest total share of each
+    pair's position part in its mode's shape over every admissible pairing (a complex
+    eigenvalue with its conjugate), as ``modes_from_matrices`` pairs them.
 
     Args:
         M: mass matrices, shape ``(count, n, n)``, symmetric positive definite.
@@ -374,18 +374,23 @@ def stacked_modes(M: np.ndarray, K: np.ndarray, B: np.ndarray) -> tuple[np.ndarr
     """
     import itertools
 
+    import scipy.linalg
+
     M = np.asarray(M, dtype=float)
     count, n = M.shape[0], M.shape[1]
     K = np.broadcast_to(np.asarray(K, dtype=float), M.shape)
     B = np.asarray(B, dtype=float)
-    try:
-        Linv = np.linalg.inv(np.linalg.cholesky(M))
-    except np.linalg.LinAlgError:
-        raise SimulationError("linear modes: the mass matrix is not positive definite") from None
-    LinvT = np.swapaxes(Linv, 1, 2)
-    C = Linv @ K @ LinvT
-    w2, Y = np.linalg.eigh(0.5 * (C + np.swapaxes(C, 1, 2)))
-    shapes = LinvT @ Y  # columns M-orthonormal
+    distinct, which = np.unique(np.concatenate([M.reshape(count, -1), K.reshape(count, -1)], axis=1), axis=0,
+                                return_inverse=True)
+    w2 = np.empty((len(distinct), n))
+    shapes = np.empty((len(distinct), n, n))
+    for u, row in enumerate(distinct):
+        try:
+            w2[u], shapes[u] = scipy.linalg.eigh(row[n * n:].reshape(n, n), row[:n * n].reshape(n, n))
+        except np.linalg.LinAlgError:
+            raise SimulationError("linear modes: the mass matrix is not positive definite") from None
+    which = np.asarray(which).reshape(-1)
+    w2, shapes = w2[which], shapes[which]
     omega_n = np.sqrt(np.clip(w2, 0.0, None))
     Minv = np.linalg.inv(M)
     A = np.zeros((count, 2 * n, 2 * n))
