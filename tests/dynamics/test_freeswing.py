@@ -11,7 +11,7 @@ import pytest
 from exopin.leg.design import EXOROBOWALKER, GRAVITY, Actuator, LegDesign
 from exopin.exceptions import SimulationError
 from exopin.dynamics.forward import animation_frames, free_swing, release_state, simulate
-from exopin.analysis.modes import breakaway_angle, measure_modes, mode_table, transparency_map
+from exopin.analysis.modes import breakaway_angle, measure_modes, mode_table, mode_tables, transparency_map
 from exopin.dynamics.linear import linear_modes
 from exopin.plots.freeswing import plot_swing, plot_transparency_map
 from exopin.leg.friction import FrictionLaw
@@ -90,19 +90,22 @@ def test_viscous_damping_measured_like_linearised():
 # -- mass and Je -----------------------------------------------------------------------------
 
 def test_mass_scaling_alone_leaves_the_natural_frequency_unchanged():
-    base = mode_table(IDEAL, release_deg=1.0, duration=6.0)
-    for k in (0.5, 2.0):
-        scaled = mode_table(IDEAL.scaled(mass=k), release_deg=1.0, duration=6.0)
-        assert scaled["omega_d_sim"].to_numpy() == pytest.approx(base["omega_d_sim"].to_numpy(), rel=1e-9)
+    # every swing in one batch (each design keeps its own steps: the same as one table per design)
+    tables = mode_tables({"base": IDEAL, "x0.5": IDEAL.scaled(mass=0.5), "x2": IDEAL.scaled(mass=2.0),
+                          "je": NO_FRICTION, "je x2": NO_FRICTION.scaled(mass=2.0, inertia=2.0)},
+                         release_deg=1.0, duration=6.0)
+    sim = {k: g["omega_d_sim"].to_numpy() for k, g in tables.groupby("design", sort=False)}
+    assert np.isfinite(sim["base"]).all() and np.isfinite(sim["je"]).all()
+    for k in ("x0.5", "x2"):
+        assert sim[k] == pytest.approx(sim["base"], rel=1e-9)
     # with Je it is Je/(m l^2) that counts: scaling mass and Je together keeps the frequencies
-    a = mode_table(NO_FRICTION, release_deg=1.0, duration=6.0)
-    b = mode_table(NO_FRICTION.scaled(mass=2.0, inertia=2.0), release_deg=1.0, duration=6.0)
-    assert b["omega_d_sim"].to_numpy() == pytest.approx(a["omega_d_sim"].to_numpy(), rel=1e-9)
+    assert sim["je x2"] == pytest.approx(sim["je"], rel=1e-9)
+    assert not sim["je"] == pytest.approx(sim["base"], rel=1e-3)  # Je does lower them
 
 
 def test_doubling_je_lowers_the_frequency_as_linearised():
-    a = mode_table(NO_FRICTION, release_deg=1.0, duration=10.0)
-    b = mode_table(NO_FRICTION.scaled(inertia=2.0), release_deg=1.0, duration=10.0)
+    both = mode_tables({"a": NO_FRICTION, "b": NO_FRICTION.scaled(inertia=2.0)}, release_deg=1.0, duration=10.0)
+    a, b = both[both["design"] == "a"], both[both["design"] == "b"]
     sim_ratio = b["omega_d_sim"].to_numpy() / a["omega_d_sim"].to_numpy()
     lin_ratio = b["omega_n"].to_numpy() / a["omega_n"].to_numpy()
     assert np.all(sim_ratio < 1.0)
