@@ -11,7 +11,7 @@ import pytest
 from exopin.leg.design import EXOROBOWALKER, GRAVITY, Actuator, LegDesign
 from exopin.exceptions import SimulationError
 from exopin.dynamics.forward import animation_frames, free_swing, release_state, simulate
-from exopin.analysis.modes import breakaway_angle, measure_modes, mode_table, transparency_map
+from exopin.analysis.modes import breakaway_angle, measure_modes, mode_table, mode_tables, transparency_map
 from exopin.dynamics.linear import linear_modes
 from exopin.plots.freeswing import plot_swing, plot_transparency_map
 from exopin.leg.friction import FrictionLaw
@@ -90,19 +90,22 @@ def test_viscous_damping_measured_like_linearised():
 # -- mass and Je -----------------------------------------------------------------------------
 
 def test_mass_scaling_alone_leaves_the_natural_frequency_unchanged():
-    base = mode_table(IDEAL, release_deg=1.0, duration=6.0)
-    for k in (0.5, 2.0):
-        scaled = mode_table(IDEAL.scaled(mass=k), release_deg=1.0, duration=6.0)
-        assert scaled["omega_d_sim"].to_numpy() == pytest.approx(base["omega_d_sim"].to_numpy(), rel=1e-9)
+    # every swing in one batch (each design keeps its own steps: the same as one table per design)
+    tables = mode_tables({"base": IDEAL, "x0.5": IDEAL.scaled(mass=0.5), "x2": IDEAL.scaled(mass=2.0),
+                          "je": NO_FRICTION, "je x2": NO_FRICTION.scaled(mass=2.0, inertia=2.0)},
+                         release_deg=1.0, duration=6.0)
+    sim = {k: g["omega_d_sim"].to_numpy() for k, g in tables.groupby("design", sort=False)}
+    assert np.isfinite(sim["base"]).all() and np.isfinite(sim["je"]).all()
+    for k in ("x0.5", "x2"):
+        assert sim[k] == pytest.approx(sim["base"], rel=1e-9)
     # with Je it is Je/(m l^2) that counts: scaling mass and Je together keeps the frequencies
-    a = mode_table(NO_FRICTION, release_deg=1.0, duration=6.0)
-    b = mode_table(NO_FRICTION.scaled(mass=2.0, inertia=2.0), release_deg=1.0, duration=6.0)
-    assert b["omega_d_sim"].to_numpy() == pytest.approx(a["omega_d_sim"].to_numpy(), rel=1e-9)
+    assert sim["je x2"] == pytest.approx(sim["je"], rel=1e-9)
+    assert not sim["je"] == pytest.approx(sim["base"], rel=1e-3)  # Je does lower them
 
 
 def test_doubling_je_lowers_the_frequency_as_linearised():
-    a = mode_table(NO_FRICTION, release_deg=1.0, duration=10.0)
-    b = mode_table(NO_FRICTION.scaled(inertia=2.0), release_deg=1.0, duration=10.0)
+    both = mode_tables({"a": NO_FRICTION, "b": NO_FRICTION.scaled(inertia=2.0)}, release_deg=1.0, duration=10.0)
+    a, b = both[both["design"] == "a"], both[both["design"] == "b"]
     sim_ratio = b["omega_d_sim"].to_numpy() / a["omega_d_sim"].to_numpy()
     lin_ratio = b["omega_n"].to_numpy() / a["omega_n"].to_numpy()
     assert np.all(sim_ratio < 1.0)
@@ -206,6 +209,34 @@ def test_transparency_map():
     assert tm.groupby("je")["omega_n1"].nunique().max() == 1
     fig = plot_transparency_map(tm)
     assert len(fig.axes) >= 4
+
+
+def test_transparency_map_equals_the_modes_of_each_grid_point_one_by_one():
+    """The stacked eigenproblems of the map against modes_from_matrices at each (Je, N), one at a time
+    (under- and overdamped modes, Je = 0 included)."""
+    from exopin.dynamics.linear import linearise, modes_from_matrices
+    from exopin.leg.friction import CSD20
+
+    je = [0.0, 0.01, 0.025, 0.3, 0.74496, 1.5]
+    ratios = [30.0, 60.0, 67.5, 100.0, 160.0, 200.0]
+    tm = transparency_map(EXOROBOWALKER, je=je, ratios=ratios)
+    leg = load_model(EXOROBOWALKER)
+    M, K, _ = linearise(leg)
+    M0 = M - np.diag(leg.model.armature)
+    assert len(tm) == len(je) * len(ratios)
+    overdamped = 0
+    for (n, J), row in zip([(n, J) for n in ratios for J in je], tm.itertuples()):
+        assert (row.ratio, row.je) == (n, J)
+        lm = modes_from_matrices(M0 + J * np.eye(2), K, CSD20.viscous(n) * np.eye(2))
+        for i in range(2):
+            for name, want in (("omega_n", lm.omega_n[i]), ("omega_d", lm.omega_d[i]), ("zeta", lm.zeta[i])):
+                got = getattr(row, f"{name}{i + 1}")
+                if math.isinf(want):
+                    assert got == want, (n, J, name, i)
+                else:
+                    assert got == pytest.approx(want, rel=1e-12, abs=1e-300), (n, J, name, i)
+        overdamped += int(not lm.oscillatory.all())
+    assert 0 < overdamped < len(tm)  # the grid has both kinds of mode
 
 
 def test_plot_swing_and_animation_frames():
