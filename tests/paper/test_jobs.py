@@ -33,6 +33,23 @@ def _quick(k: int) -> tuple[int, int]:
     return k, os.getpid()
 
 
+def _gone(pid: int, wait: float = 10.0) -> bool:
+    """True once process ``pid`` has ended (reaped, or a zombie no one has reaped yet)."""
+    for _ in range(int(wait / 0.01)):
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        try:
+            with open(f"/proc/{pid}/stat") as f:
+                if f.read().rsplit(")", 1)[1].split()[0] == "Z":
+                    return True
+        except OSError:
+            pass
+        time.sleep(0.01)
+    return False
+
+
 class Gate(str):
     """A file name a blocked job waits for; :meth:`set` makes the file."""
 
@@ -104,11 +121,9 @@ def test_a_failed_block_kills_the_workers(gate):
     with pytest.raises(KeyError):
         with Scheduler(1) as jobs:
             job = jobs.submit(_blocked, str(gate))
-            procs = list(jobs.pool._processes.values())
+            pids = list(jobs.pool._processes)
             raise KeyError("stop")
-    for p in procs:
-        p.join(10)
-        assert not p.is_alive()
+    assert pids and all(_gone(pid) for pid in pids)
     assert jobs.pool is None and job.future is not None
 
 
