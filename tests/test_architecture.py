@@ -6,6 +6,8 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
+import pytest
+
 SRC = Path(__file__).resolve().parents[1] / "src" / "exopin"
 
 
@@ -40,6 +42,7 @@ def _violations() -> list[str]:
     return bad
 
 
+@pytest.mark.slow
 def test_scanner_sees_a_private_import(tmp_path):
     """The scan can fail: a private import planted in a copy of the tree is reported."""
     import shutil
@@ -55,6 +58,7 @@ def test_scanner_sees_a_private_import(tmp_path):
         SRC = old
 
 
+@pytest.mark.slow
 def test_no_module_imports_a_private_name_of_another_folder():
     assert _violations() == []
 

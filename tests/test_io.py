@@ -122,6 +122,7 @@ def file_writes(path: Path) -> list[str]:
     return found
 
 
+@pytest.mark.slow
 def test_every_file_write_goes_through_exopin_io():
     offenders = []
     for path in sorted(SRC.rglob("*.py")):

@@ -263,6 +263,7 @@ def test_regressor_engine_matches_closed_form_along_trajectories(raw, m1, m2, om
 
 @PROPERTY
 @given(raw=legs(), m1=motions(2), m2=motions(2), omega=floats(0.3, 10.0))
+@pytest.mark.slow
 def test_energy_balance_over_a_period(raw, m1, m2, omega):
     """Over one period the net mechanical power is the friction loss; over half a period the
     work of the conservative torques is the change of T + V (eqs. 6-7)."""
@@ -299,6 +300,7 @@ def test_energy_balance_over_a_period(raw, m1, m2, omega):
 
 @PROPERTY
 @given(raw=legs(), q=st.tuples(floats(-math.pi, math.pi), floats(-math.pi, math.pi)))
+@pytest.mark.slow
 def test_mass_matrix_symmetric_positive_definite(raw, q):
     """M from RNEA columns (not symmetrised) is symmetric, positive definite and equals eq. 10."""
     import pinocchio as pin
@@ -353,6 +355,7 @@ def linear_design(lengths, g, v):
 @PROPERTY
 @given(lengths=st.tuples(floats(0.2, 0.8), floats(0.2, 0.8)), a=linear_params(), b=linear_params(),
        lam=floats(0.0, 1.0), k=floats(0.1, 1.0), x=states(5))
+@pytest.mark.slow
 def test_tau_is_linear_in_masses_inertia_and_friction(lengths, a, b, lam, k, x):
     from exopin.dynamics.inverse import inverse_dynamics
     from exopin.leg.model import load_model
@@ -411,6 +414,7 @@ def test_magnitude_db_invariant_under_a_consistent_change_of_time_unit(raw, c, o
 @PROPERTY
 @given(raws=st.lists(legs(lengths=st.sampled_from([0.35, 0.42])), min_size=2, max_size=6),
        perm_seed=st.integers(0, 2**32 - 1), omegas=st.lists(floats(0.1, 10.0), min_size=1, max_size=5, unique=True))
+@pytest.mark.slow
 def test_sweep_independent_of_order_and_company(raws, perm_seed, omegas):
     """Shuffling the designs, or sweeping one alone, gives the same numbers for it; the
     reference engine (per-sample RNEA) agrees with the batched one."""

@@ -250,6 +250,7 @@ def test_example_log_is_reproducible():
     assert np.allclose(got.to_numpy(), want.to_numpy(), rtol=0, atol=2e-6)
 
 
+@pytest.mark.slow
 def test_cli_identify_example(tmp_path, exopin_exe):
     from exopin.leg.design import EXOROBOWALKER
     from exopin.actuators.identify import PARAMETERS, true_parameters

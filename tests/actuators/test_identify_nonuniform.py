@@ -81,6 +81,7 @@ def test_read_log_uses_the_jittered_times(rng, tmp_path):
 
 
 @pytest.mark.parametrize("rule", ["central", "spline"])
+@pytest.mark.slow
 def test_both_rules_accept_uneven_logs(rule, rng):
     t = _jittered(rng, n=1500, dt=2e-3)
     _, _, q, qd_true, _ = _motion(t)

@@ -208,6 +208,7 @@ def test_bad_band(band):
         parse_band(band)
 
 
+@pytest.mark.slow
 def test_write_outputs(builtin_selection, tmp_path):
     csv, png = tmp_path / "r.csv", tmp_path / "r.png"
     builtin_selection.write(csv, png)
@@ -218,6 +219,7 @@ def test_write_outputs(builtin_selection, tmp_path):
             "copper_loss", "electrical_power"} <= set(back.columns)
 
 
+@pytest.mark.slow
 def test_cli_select(tmp_path, exopin_exe):
     r = run_exopin(exopin_exe, "select", "--band", "2:5", "--objective", "power_mean_abs", "-o",
                    str(tmp_path / "sel.csv"), "-q", cwd=tmp_path)

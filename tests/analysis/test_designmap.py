@@ -35,6 +35,7 @@ def test_tidy_table_layout(small_map):
     assert df.attrs["x"] == "ratio" and df.attrs["y"] == "mass_scale" and df.attrs["metric"] == "power_mean_abs"
 
 
+@pytest.mark.slow
 def test_values_equal_the_reference_engine(small_map):
     """Each cell is the metric of apply_params(base, {x, y}) by the per-sample RNEA reference."""
     from exopin.leg.design import EXOROBOWALKER
@@ -155,6 +156,7 @@ def small_map_png(small_map, tmp_path_factory):
     return plot_design_map(small_map, tmp_path_factory.mktemp("png") / "m.png").read_bytes()
 
 
+@pytest.mark.slow
 def test_plot_png_and_svg(tmp_path, small_map, small_map_png):
     from exopin.plots.designmap import plot_design_map
     from exopin.exceptions import OutputError
@@ -168,6 +170,7 @@ def test_plot_png_and_svg(tmp_path, small_map, small_map_png):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["m.svg"]
 
 
+@pytest.mark.slow
 def test_plot_from_a_csv_read_back(tmp_path, small_map, small_map_png):
     """The table read back from its CSV draws the same bytes as the table itself (the CSV keeps
     every value, and the figure is deterministic)."""
@@ -182,6 +185,7 @@ def test_plot_from_a_csv_read_back(tmp_path, small_map, small_map_png):
 # -- the command --------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_cli_map_writes_table_optimum_and_figure(tmp_path, exopin_exe, small_map):
     r = run_exopin(exopin_exe, "map", "--x", "ratio=40,90,160", "--y", "mass_scale=0.5,1,2,3",
                    "--omega-min", "0.5", "--omega-max", "9.5", "--n-omega", "5", "--samples", str(N),
@@ -196,6 +200,7 @@ def test_cli_map_writes_table_optimum_and_figure(tmp_path, exopin_exe, small_map
     assert len(opt) == 10 and set(opt["joint"]) == {"hip", "knee"}
 
 
+@pytest.mark.slow
 def test_cli_map_to_stdout_with_ranges_units_and_svg(tmp_path):
     r = exopin_main(["map", "--x", "thigh=300mm:500mm:3", "--y", "ratio=40:160:3:log", "--n-omega", "2",
                      "--samples", "16", "--metric", "torque_rms", "--plot", "fig.svg", "--no-friction", "-q"],

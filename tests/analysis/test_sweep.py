@@ -267,6 +267,7 @@ def test_swing_frame_columns_and_values():
     assert isinstance(parts, pd.DataFrame)
 
 
+@pytest.mark.slow
 def test_human_exoskeleton_designs_share_a_model_with_their_own_numbers():
     """The regressor engine forms a human + exoskeleton design's parameters without its URDF
     (exo_variant): the same bits as the design's own loaded model, and the same metrics."""

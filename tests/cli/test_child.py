@@ -32,6 +32,7 @@ def child(tmp_path_factory, exopin_exe):
     return folder / "child.urdf"
 
 
+@pytest.mark.slow
 def test_child_urdf_loads_in_pinocchio_yourdfpy_and_mujoco(child):
     import mujoco
     import yourdfpy
@@ -48,6 +49,7 @@ def test_child_urdf_loads_in_pinocchio_yourdfpy_and_mujoco(child):
     assert m.body_mass.sum() == pytest.approx(e.total_mass, rel=1e-9)
 
 
+@pytest.mark.slow
 def test_child_swing_has_hip_knee_and_ankle_columns(child, exopin_exe):
     _ok(run_exopin(exopin_exe, "swing", str(child), "--omega", "6", "-o", "s.csv", cwd=child.parent))
     df = pd.read_csv(child.parent / "s.csv")

@@ -46,6 +46,7 @@ def leg_urdf(tmp_path_factory, exopin_exe):
     return folder / "leg.urdf"
 
 
+@pytest.mark.slow
 def test_urdf_command_writes_a_loadable_leg(leg_urdf):
     import mujoco
     import yourdfpy
@@ -70,6 +71,7 @@ def test_urdf_to_stdout(capsys):
     assert captured.err == ""
 
 
+@pytest.mark.slow
 def test_sweep_command(tmp_path, exopin_exe):
     out = tmp_path / "sweep.csv"
     r = _ok(run_exopin(exopin_exe, "sweep", "-q", "-o", str(out)))
@@ -84,6 +86,7 @@ def test_sweep_command(tmp_path, exopin_exe):
         np.testing.assert_allclose(df[m], want[m], rtol=1e-12, atol=1e-12 * np.abs(want[m]).max(), err_msg=m)
 
 
+@pytest.mark.slow
 def test_swing_command(tmp_path, leg_urdf, exopin_exe):
     out = tmp_path / "s.csv"
     _ok(run_exopin(exopin_exe, "swing", str(leg_urdf), "--omega", "4", "-o", str(out)))
@@ -101,6 +104,7 @@ def test_swing_command(tmp_path, leg_urdf, exopin_exe):
                                atol=1e-10 * np.abs(tau * qd).max())
 
 
+@pytest.mark.slow
 def test_variants_command_deterministic(tmp_path, exopin_exe):
     args = ("variants", "--ratio", "50,160", "--knee-mass", "1:2:2", "--je", "0,0.5", "-q")
     a, b = tmp_path / "a", tmp_path / "b"

@@ -21,6 +21,7 @@ def run(capsys, *args):
     return code, out, err
 
 
+@pytest.mark.slow
 def test_gait_writes_the_csv_figures_and_report(tmp_path, capsys):
     out = tmp_path / "gait_out"
     code, stdout, err = run(capsys, "gait", *ARGS, "-o", str(out))
@@ -49,6 +50,7 @@ def test_gait_writes_the_csv_figures_and_report(tmp_path, capsys):
     assert "wrote" in stdout
 
 
+@pytest.mark.slow
 def test_speed_all_and_vary(tmp_path, capsys):
     out = tmp_path / "all"
     code, _, err = run(capsys, "gait", "--speed", "all", "--subject-stature", "1.15", "--subject-mass", "21",
@@ -70,6 +72,7 @@ def test_speed_all_and_vary(tmp_path, capsys):
     assert k[0] < k[-1]
 
 
+@pytest.mark.slow
 def test_hip_to_vertical_and_stride_time(tmp_path, capsys):
     out = tmp_path / "v"
     code, _, err = run(capsys, "gait", *ARGS, "--hip-reference", "vertical", "--stride-time", "1.0",
@@ -81,6 +84,7 @@ def test_hip_to_vertical_and_stride_time(tmp_path, capsys):
     assert np.allclose(s["stride_period"], 1.0)
 
 
+@pytest.mark.slow
 def test_recorded_gait_file(tmp_path, capsys):
     x = np.linspace(0, 100, 51)
     w = 2 * np.pi * x / 100
@@ -167,6 +171,7 @@ def test_bad_c3d(tmp_path, capsys):
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_deterministic(tmp_path, capsys):
     a, b = tmp_path / "a", tmp_path / "b"
     for d in (a, b):
@@ -175,6 +180,7 @@ def test_deterministic(tmp_path, capsys):
         assert (a / f).read_bytes() == (b / f).read_bytes(), f
 
 
+@pytest.mark.slow
 def test_stride_period_follows_the_stated_leg_length(tmp_path, capsys):
     out = tmp_path / "ell"
     assert run(capsys, "gait", *ARGS, "--leg-length", "0.6", "--samples", "40", "-o", str(out))[0] == 0
@@ -183,6 +189,7 @@ def test_stride_period_follows_the_stated_leg_length(tmp_path, capsys):
     assert "0.6 m = given" in (out / "report.md").read_text()
 
 
+@pytest.mark.slow
 def test_vary_knee_position_on_the_child_in_the_device(tmp_path, capsys):
     pytest.importorskip("exopin.leg.exo")
     out = tmp_path / "kp"
@@ -218,6 +225,7 @@ def test_gait_samples_drive_the_viewer_swing():
     assert t[-1] == pytest.approx(tr.period.period) and np.allclose(q[-1], q[0])
 
 
+@pytest.mark.slow
 def test_urdf_with_the_child_stature_and_mass(tmp_path, capsys):
     from exopin.leg.design import EXOROBOWALKER
     from exopin.leg.urdf import write_urdf
@@ -236,6 +244,7 @@ def test_urdf_with_the_child_stature_and_mass(tmp_path, capsys):
     assert code == 1 and "URDF" in err and not (tmp_path / "v").exists()
 
 
+@pytest.mark.slow
 def test_no_progress_bar_without_a_terminal(tmp_path, capsys):
     """Without -q and without a terminal (a log) the gait and --vary bars stay silent, as sweep's do."""
     code, _, err = run(capsys, "gait", "--speed", "free", "--subject-stature", "1.15", "--subject-mass", "21",

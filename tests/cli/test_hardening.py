@@ -225,6 +225,7 @@ def test_a_concurrent_writers_temp_survives(cwd, capsys):
 # -- streams, results, messages ------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_closed_stdout_is_one_line_not_a_traceback(tmp_path):
     r = subprocess.run(["sh", "-c", f"'{EXE}' sweep --n-omega 3 -q >&-"], cwd=tmp_path, capture_output=True,
                        text=True, timeout=120)

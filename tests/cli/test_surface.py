@@ -108,6 +108,7 @@ def test_space_separated_list_is_explained(capsys):
     assert "unexpected argument '8'" in err and "1,4,8" in err  # '4' went to the URDF positional
 
 
+@pytest.mark.slow
 def test_dash_o_dash_writes_to_stdout(tmp_path, exopin_exe):
     """``-o -``: the console script writes to its real standard output (urdf); the other commands
     run in this process (``conftest.exopin_main``, standard output captured as bytes)."""

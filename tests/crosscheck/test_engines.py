@@ -74,6 +74,7 @@ def test_a_perturbed_mujoco_model_from_the_urdf_fails(leg):
     assert not compare_swing(leg, omegas=(2.0,), n=64, ml=ml).passed()
 
 
+@pytest.mark.slow
 def test_free_swing_mujoco_from_the_mjcf_matches_exopin(rng):
     for design in (EXOROBOWALKER, EXOROBOWALKER.without_friction(), random_design(rng, "r", friction=True)):
         fs = compare_free_swing(load_model(design), duration=5.0)
@@ -84,12 +85,14 @@ def test_free_swing_mujoco_from_the_mjcf_matches_exopin(rng):
         assert fs.max_angle_diff < SWING_TOL, design.name
 
 
+@pytest.mark.slow
 def test_free_swing_with_a_wrong_damping_fails(leg):
     fs = compare_free_swing(leg, duration=5.0, xml=perturbed(leg, joint="hip", attr="damping", factor=1.05))
     assert fs.max_angle_diff > 1e-4
     assert EngineReport((), (fs,)).failures()
 
 
+@pytest.mark.slow
 def test_validate_engines_all_and_the_agreement_table(leg):
     from exopin.crosscheck.report import agreement_table
 
@@ -108,6 +111,7 @@ def test_validate_engines_all_and_the_agreement_table(leg):
     assert set(table["engine"]) == {"mujoco-mjcf", "mujoco-urdf", "drake"}
 
 
+@pytest.mark.slow
 def test_cli_validate_engine_all(tmp_path, capsys):
     from exopin.cli import main
 

@@ -146,6 +146,7 @@ def test_relative_difference_floor_and_zero_parts():
     assert r[0] == pytest.approx(1e-16)
 
 
+@pytest.mark.slow
 def test_cli_validate(tmp_path, capsys):
     from exopin.cli import main
 

@@ -158,6 +158,7 @@ def random_legs():
     return out
 
 
+@pytest.mark.slow
 def test_pinocchio_mass_matrix_equals_eq10(random_legs, rng):
     import pinocchio as pin
 

@@ -96,6 +96,7 @@ def test_accelerations_and_holding_friction_equal_the_reference_modes(rng):
 
 # -- batch against the reference ----------------------------------------------------------------
 
+@pytest.mark.slow
 def test_report_trend_cases_agree_with_the_reference_subset():
     """Two factors of each variable of the report's trends, both modes, Coulomb off (as the report)."""
     cases = report_trend_cases(factors=(0.5, 2.0))
@@ -131,6 +132,7 @@ def test_mixed_batch_equals_designs_one_by_one():
         assert [(e.kind, e.joint) for e in alone.events] == [(e.kind, e.joint) for e in sw.events]
 
 
+@pytest.mark.slow
 def test_energy_balance_holds_in_the_batch():
     legs = [load_model(d) for d in (EXOROBOWALKER.ideal(), EXOROBOWALKER.with_ratio(50))]
     ideal, n50 = fb.free_swings(legs, 45.0, duration=5.0)
@@ -156,6 +158,7 @@ def test_every_report_trend_case_agrees_with_the_reference():
             assert_same_swing(simulate(leg, b.settings["q0"], duration=duration, coulomb=False), b)
 
 
+@pytest.mark.slow
 def test_mode_tables_batch_equals_reference():
     designs = dict(list(report_trend_cases(factors=(1.0,)).items()))
     a = mode_tables(designs, duration=5.0, integrator="batch")

@@ -53,6 +53,7 @@ def test_energy_balance_with_viscous_and_coulomb_friction():
 
 # -- small-amplitude frequencies against the linearisation -----------------------------------
 
+@pytest.mark.slow
 def test_small_amplitude_frequencies_equal_linearised(ideal_leg):
     mt = mode_table(ideal_leg, release_deg=1.0, duration=10.0)
     assert np.all(np.abs(mt["freq_rel_err"]) < 1e-3)
@@ -142,6 +143,7 @@ def test_below_breakaway_the_leg_does_not_move():
     assert free_swing(leg, brk + 0.5, duration=1.0).moved
 
 
+@pytest.mark.slow
 def test_light_coulomb_friction_decays_linearly_and_stops():
     law = FrictionLaw(c0=0.4, c1=0.0, b2=0.0, b1=0.0, b0=0.0, name="coulomb only")
     d = LegDesign(hip=Actuator("hip", law=law, je=0.0), knee=Actuator("knee", law=law, je=0.0),
@@ -283,6 +285,7 @@ def test_cli_freeswing_urdf_and_errors(tmp_path, capsys):
     assert not (tmp_path / "x.csv").exists()
 
 
+@pytest.mark.slow
 def test_report_section_shows_the_fig5_fig7_trends():
     from exopin.paper.freeswing import freeswing_report_section
 

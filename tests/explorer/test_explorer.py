@@ -116,6 +116,7 @@ def test_page_self_contained(page):
     assert "Link lengths are discrete" in page and "changes the kinematics" in page
 
 
+@pytest.mark.slow
 def test_page_deterministic(tmp_path, basis, page):
     assert explorer_html(basis) == page
     # ``exopin explore`` in this process (a fresh basis, through the CLI) and in another one, with

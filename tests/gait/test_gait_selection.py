@@ -18,6 +18,7 @@ def table():
                                objective="torque_rms", n=64)
 
 
+@pytest.mark.slow
 def test_checks_match_the_numbers(table):
     for _, r in table.iterrows():
         ok = all(r[f"torque_peak_{j}"] <= r["peak_limit"] * (1 + 1e-12)

@@ -53,6 +53,7 @@ def _links(text):
     return {el.get("name"): el for el in ET.fromstring(text).findall("link")}
 
 
+@pytest.mark.slow
 def test_human_segments_read_back_from_the_urdf(rng):
     """Mass, length, CoM and sagittal inertia of every human segment in the URDF equal the table's (1e-12)."""
     for _ in range(20):
@@ -111,6 +112,7 @@ def _states(rng, n, nv):
     return (rng.uniform(-np.pi, np.pi, (n, nv)), rng.uniform(-10, 10, (n, nv)), rng.uniform(-100, 100, (n, nv)))
 
 
+@pytest.mark.slow
 def test_no_human_no_ankle_equals_the_paper(rng):
     """Human removed, ankle absent, massless bars: today's torques and the closed form (1e-10), also through the
     general template."""
@@ -164,6 +166,7 @@ def test_bad_exo(kw, word):
 @settings(max_examples=25, deadline=None, phases=(Phase.explicit, Phase.generate))
 @given(p=st.floats(0.02, 1.0), f=st.floats(0.0, 0.98), theta=st.floats(0.05, 1.5),
        stature=st.floats(0.5, 2.5), mass=st.floats(5, 200), m1=st.floats(0.1, 5.0))
+@pytest.mark.slow
 def test_moving_the_knee_actuator_up_lowers_the_hip_gravity_torque(p, f, theta, stature, mass, m1):
     """With the leg straight and flexed by theta, every part pulls the same way: moving the knee housing from
     p to p2 = f p (towards the hip) lowers |G_hip| by m1 g l1 (p - p2) sin(theta)."""

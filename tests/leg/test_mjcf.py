@@ -197,6 +197,7 @@ def test_three_dof_tree_with_a_passive_joint_and_lumped_links(rng):
     assert rel_err(_mj_inverse(m, q, qd, qdd), want, axis=0) < 1e-9
 
 
+@pytest.mark.slow
 def test_cli_mjcf(tmp_path, exopin_exe):
     from conftest import run_exopin
 
@@ -214,6 +215,7 @@ def test_cli_mjcf(tmp_path, exopin_exe):
     (("--engine", "mujoco"), 2, "unknown option --engine"),  # the CLI's own message (issue 17)
     (("--name", "bad name"), 1, "name"),
 ])
+@pytest.mark.slow
 def test_cli_mjcf_bad_input_one_line_nothing_written(tmp_path, exopin_exe, args, status, word):
     from conftest import run_exopin
 

@@ -191,6 +191,7 @@ def test_different_designs_different_bytes(designs):
     assert design_from_urdf(render_urdf(bumped)).m2 == bumped.m2
 
 
+@pytest.mark.slow
 def test_byte_identical_across_processes(tmp_path, exopin_exe):
     """`exopin urdf` twice in two processes: same bytes, equal to the in-process rendering."""
     args = ("urdf", "--knee-mass", "1.3", "--ratio", "120", "--je", "0.5")

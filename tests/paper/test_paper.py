@@ -97,6 +97,7 @@ def curve_specs(base=EXOROBOWALKER):
 
 # -- (a) the CSVs are the library's sweeps -----------------------------------------------------
 
+@pytest.mark.slow
 def test_figure_csvs_match_fresh_sweeps(full):
     urdfs = {p.stem for p in (full / "urdf").glob("*.urdf")}
     assert urdfs == {c.design.name for s in curve_specs() for c in s.cases}
@@ -121,6 +122,7 @@ def test_figure_csvs_match_fresh_sweeps(full):
                 np.testing.assert_allclose(df[m], csv[m], rtol=RTOL, atol=1e-12, err_msg=f"{spec.key} {m} ({source})")
 
 
+@pytest.mark.slow
 def test_cli_sweep_of_a_written_urdf_matches_the_csv(full, exopin_exe, tmp_path):
     """``exopin sweep OUTDIR/urdf/<case>.urdf`` gives the figure's curves.
 
@@ -151,6 +153,7 @@ def test_cli_sweep_of_a_written_urdf_matches_the_csv(full, exopin_exe, tmp_path)
     np.testing.assert_allclose(fig.magnitude_db - cli.magnitude_db, 20 * np.log10(2.0), rtol=1e-9)
 
 
+@pytest.mark.slow
 def test_fig7_minima_match_a_dense_sweep(full):
     """Fig. 7's frequencies of minimum magnitude torque, against the library and a dense grid."""
     spec = all_figures()[3]
@@ -199,6 +202,7 @@ def _band(mask, w):
     return None if best is None else (w[best[0]], w[best[1] - 1])
 
 
+@pytest.mark.slow
 def test_claims_are_read_off_the_csv_curves(full):
     claims = pd.read_csv(full / "claims.csv").set_index("id")
     from exopin.paper.claims import COLUMNS
@@ -255,6 +259,7 @@ def test_claims_follow_the_assumed_masses(quick):
 
 # -- (c) figures and reports -------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_figures_are_png_and_svg(full):
     from matplotlib.image import imread
 
@@ -269,6 +274,7 @@ def test_figures_are_png_and_svg(full):
         assert len(list(root.iter())) > 100, f"{key}.svg is nearly empty"
 
 
+@pytest.mark.slow
 def test_reports_name_every_figure_and_claim(full):
     md = (full / "report.md").read_text(encoding="utf-8")
     page = (full / "report.html").read_text(encoding="utf-8")
@@ -320,6 +326,7 @@ def readonly_folder(tmp_path):
 
 
 @pytest.mark.parametrize("case", ["is-a-file", "parent-is-a-file", "parent-not-writable", "not-writable"])
+@pytest.mark.slow
 def test_bad_outdir_is_one_line(case, tmp_path, exopin_exe, request):
     afile = tmp_path / "afile"
     afile.write_text("not a folder\n")

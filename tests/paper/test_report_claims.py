@@ -21,6 +21,8 @@ from exopin.paper.report import inline_html, math_html
 
 PAPER = Path("/work/shared/seeds/000_2ea34611eb38399e.txt")
 
+pytestmark = pytest.mark.slow  # every test reads the README's main job (a whole reproduce run)
+
 
 @pytest.fixture(scope="module")
 def out(full_study) -> Path:

@@ -55,6 +55,7 @@ def study():
     return cfg, figures, claims_table(figures, cfg)
 
 
+@pytest.mark.slow
 def test_each_claim_holds_as_pinned(study):
     table = study[2].set_index("id")
     assert set(table.index) == set(HOLDS), "claims were added or removed: pin them here"

@@ -362,6 +362,7 @@ def test_server_binds_loopback_only_and_stops(swing):
     server.stop()  # idempotent
 
 
+@pytest.mark.slow
 def test_server_exits_when_its_parent_dies():
     code = ("import os; from exopin import viewer as viz; s = viz.MeshcatServer().start(); "
             "print(s.pid, flush=True); os._exit(0)")  # no atexit, no stop()
@@ -398,6 +399,7 @@ def test_unreachable_loopback_times_out(monkeypatch):
         viz.check_loopback()
 
 
+@pytest.mark.slow
 def test_server_that_never_starts_times_out_and_is_killed(monkeypatch):
     monkeypatch.setattr(viz.MeshcatServer, "command", lambda self: [
         sys.executable, "-c", "import time; time.sleep(60)", str(os.getpid()), viz.SERVER_MARKER])
