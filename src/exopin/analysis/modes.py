@@ -16,7 +16,7 @@ from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.leg.model import LegModel, as_leg
 from exopin.checks import check_number
 from exopin.dynamics.forward import FreeSwing, MAX_SPACING_CHANGE, free_swing, release_state
-from exopin.dynamics.linear import LinearModes, linear_modes, linearise
+from exopin.dynamics.linear import LinearModes, linear_modes, linearise, pairings
 
 _check = partial(check_number, error=SimulationError)
 
@@ -343,18 +343,6 @@ def transparency_map(leg: LegModel | LegDesign | str | None = None, je=None, rat
     return pd.DataFrame(cols)
 
 
-def _pairings(items: list[int]):
-    """Every way to split ``items`` (an even number) into unordered pairs, as lists of pairs."""
-    if not items:
-        yield []
-        return
-    a = items[0]
-    for k in range(1, len(items)):
-        rest = items[1:k] + items[k + 1:]
-        for p in _pairings(rest):
-            yield [(a, items[k])] + p
-
-
 def stacked_modes(M: np.ndarray, K: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     r"""``omega_n, omega_d, zeta`` (each ``(count, n)``) of ``M[k] qdd + B[k] qd + K q = 0`` for a stack of problems.
 
@@ -405,7 +393,7 @@ def stacked_modes(M: np.ndarray, K: np.ndarray, B: np.ndarray) -> tuple[np.ndarr
     cplx = np.abs(ev.imag) > 1e-12 * np.maximum(np.abs(ev), 1.0)
     best = np.full(count, -np.inf)
     chosen = np.zeros((count, n, 2), dtype=int)  # per mode, the indices of its pair
-    for p in _pairings(list(range(2 * n))):
+    for p in pairings(list(range(2 * n))):
         ok = np.ones(count, dtype=bool)
         for a, b in p:
             ok &= ~((cplx[:, a] | cplx[:, b])

@@ -85,6 +85,19 @@ class LinearModes:
         return np.sqrt(np.real(self.eigenvalues[:, 0] * self.eigenvalues[:, 1]))
 
 
+def pairings(items: list[int]):
+    """Every way to split ``items`` (an even number) into unordered pairs, as lists of pairs
+    (the candidate pairings of eigenvalues into modes)."""
+    if not items:
+        yield []
+        return
+    a = items[0]
+    for k in range(1, len(items)):
+        rest = items[1:k] + items[k + 1:]
+        for p in pairings(rest):
+            yield [(a, items[k])] + p
+
+
 def _pair_eigenvalues(ev: np.ndarray, vecs: np.ndarray, shapes: np.ndarray, M: np.ndarray
                       ) -> list[tuple[int, int]]:
     """Group the 2n state eigenvalues into n index pairs, one per undamped mode.
@@ -102,16 +115,6 @@ def _pair_eigenvalues(ev: np.ndarray, vecs: np.ndarray, shapes: np.ndarray, M: n
     c = shapes.T @ M @ vecs[:nv]  # (modes, eigen)
     share = np.abs(c) ** 2
     share = share / np.maximum(share.sum(axis=0, keepdims=True), 1e-300)
-
-    def pairings(items):
-        if not items:
-            yield []
-            return
-        a = items[0]
-        for k in range(1, len(items)):
-            rest = items[1:k] + items[k + 1:]
-            for p in pairings(rest):
-                yield [(a, items[k])] + p
 
     def is_cplx(x):
         return abs(x.imag) > 1e-12 * max(abs(x), 1.0)
