@@ -102,19 +102,15 @@ def test_result_of_a_queued_job_runs_it_here(gate):
         gate.set()
 
 
-def test_prepare_runs_once_before_the_workers_start_and_they_inherit_it():
-    calls = []
-
+def test_prepare_runs_in_each_worker_as_it_starts_not_here():
     def prepare():
-        calls.append(1)
         PREPARED.append("loaded")
 
     with Scheduler(1, prepare=prepare) as jobs:
-        assert calls == []  # no job yet: no pool
+        assert jobs.pool is None  # no job yet: no pool
         seen = jobs.submit(_prepared).result()
-        jobs.submit(_quick, 1).result()
-    assert calls == [1] and seen == (["loaded"], True)
-    PREPARED.clear()
+    assert seen == (["loaded"], True)  # run by the worker, which had prepared once
+    assert PREPARED == []  # not here
 
 
 def test_a_failed_block_kills_the_workers(gate):

@@ -71,8 +71,8 @@ class Scheduler:
     """Feeds a pool of ``workers`` processes one job per free worker (``workers`` 0: every job
     runs here at once).
 
-    The pool is made at the first job, after ``prepare()`` (what the jobs will need, loaded
-    once here: the workers are forked where the platform allows and inherit it). Use as a
+    The pool is made at the first job; each worker runs ``prepare()`` as it starts (what the jobs
+    will need, loaded there while this process goes on with its own work). Use as a
     context manager: on leaving, the workers are waited for, or killed if the block raised
     (interrupted or failed: no worker outlives the run).
     """
@@ -100,9 +100,7 @@ class Scheduler:
         if not self.parallel:
             return Done(fn(*args))
         if self.pool is None:
-            if self.prepare is not None:
-                self.prepare()
-            self.pool = worker_pool(self.slots)
+            self.pool = worker_pool(self.slots, self.prepare)
         job = Job(self, fn, args)
         with self.lock:
             self.queue.append(job)
@@ -162,18 +160,18 @@ class Scheduler:
         pool.shutdown(wait=not kill, cancel_futures=True)
 
 
-def worker_pool(workers: int):
+def worker_pool(workers: int, prepare=None):
     """A process pool of ``workers`` processes, forked where the platform allows (the workers
-    start with this process's imports)."""
+    start with this process's imports), each running ``prepare()`` (if given) as it starts."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
     method = "fork" if "fork" in mp.get_all_start_methods() else None
     return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context(method),
-                               initializer=_worker_start, initargs=(os.getpid(),))
+                               initializer=_worker_start, initargs=(os.getpid(), prepare))
 
 
-def _worker_start(parent: int) -> None:
+def _worker_start(parent: int, prepare=None) -> None:
     """A worker leaves signals to the main process (which stops the workers itself: Ctrl-C
     and SIGTERM reach the main process, which kills them) and dies with it (SIGKILL of the
     main process leaves no orphan holding its pipes)."""
@@ -190,3 +188,5 @@ def _worker_start(parent: int) -> None:
             pass
     if os.getppid() != parent:  # the main process died before the line above
         os._exit(1)
+    if prepare is not None:
+        prepare()

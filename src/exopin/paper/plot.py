@@ -117,8 +117,8 @@ def render(data: FigureData, config: StudyConfig) -> tuple[bytes, bytes]:
 
 def warm_up() -> None:
     """Import matplotlib's Agg backend and load the figures' font and mathtext fonts (what
-    :func:`render` needs first): run before the worker pool is forked, the workers inherit
-    them instead of each loading them again."""
+    :func:`render` needs first): what a worker of ``reproduce`` does as it starts, while the
+    main process computes the study."""
     with style.context():
         fig = _agg_figure(figsize=(1, 1))
         fig.text(0.5, 0.5, r"$\omega$ 0")
