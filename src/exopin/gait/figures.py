@@ -13,14 +13,12 @@ from __future__ import annotations
 import numpy as np
 
 from exopin.gait.torques import KINDS
-from exopin.plots.style import figure_bytes, fixed_layout, new_figure, styled
+from exopin.plots.style import figure_bytes, fixed_layout, new_figure, styled, value_ticks
 
 KIND_LABEL = {"interaction": "interaction (exo alone)", "air": "in air (exo + passive leg)",
               "walking": "walking (approx.: exo + assist x moment)"}
 CYCLE_TICKS = (0, 25, 50, 75, 100)
 """Ticks of the gait-cycle axis [%]: foot contact, the quarters, the next contact."""
-VALUE_BINS = 5
-"""At most this many intervals between the ticks of a value axis (torque, power, angle, metric)."""
 LEGEND_ROOM = 0.3
 """Height [in] of the one-row legend between the figure's title and the panels."""
 
@@ -41,16 +39,14 @@ def _figure(rows: int, cols: int, w: float = 4.0, h: float = 2.6, *, wgap: float
 
 def _head(fig, ax, title: str) -> None:
     """The figure's title and, under it in one row, the legend of ``ax``'s labelled artists; value axes
-    ticked at :data:`VALUE_BINS` round steps at most."""
-    from matplotlib.ticker import MaxNLocator
-
+    ticked by :func:`exopin.plots.style.value_ticks`."""
     height = fig.get_figheight()
     fig.suptitle(title, fontsize=10, y=1.0 - 0.1 / height, va="top")
     handles, labels = ax.get_legend_handles_labels()
     fig.legend(handles, labels, loc="center", ncols=max(len(labels), 1), fontsize=7, frameon=False,
                bbox_to_anchor=(0.5, 1.0 - (0.3 + LEGEND_ROOM / 2) / height))
     for a in fig.axes:
-        a.yaxis.set_major_locator(MaxNLocator(VALUE_BINS, steps=[1, 2, 2.5, 5, 10]))
+        value_ticks(a.yaxis)
 
 
 def _foot_off(ax, results, label: bool) -> None:
