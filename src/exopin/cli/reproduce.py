@@ -23,8 +23,8 @@ def add_parser(sub, common):
     p.add_argument("--engine", choices=("regressor", "reference", "parallel"), default="regressor", help="dynamics engine")
     p.add_argument("--no-sensitivity", action="store_true", help="skip the mass and phase sensitivity tables")
     p.add_argument("--freeswing", action="store_true",
-                   help="add the free-swing section: 25 small-amplitude simulations of the unpowered leg "
-                        "against the Figs. 5 and 7 trends (1-3 s more: one vectorised integrator, in a worker)")
+                   help="add the free-swing section: 45 small-amplitude swings of the unpowered leg "
+                        "against the Figs. 5 and 7 trends (a few seconds more: one vectorised integrator, in a worker)")
     p.add_argument("--jobs", type=common.number(integer=True), default=None, metavar="N",
                    help="processes in all: this one and N-1 workers rendering figures and computing the "
                         "free swing alongside (default: the CPUs; 1: all in one process; same files either way)")
