@@ -535,3 +535,18 @@ def test_jobs_is_checked(tmp_path):
 
     with pytest.raises(ParameterError, match="jobs"):
         reproduce(tmp_path / "x", config=quick_config(), sensitivity=False, progress=False, workers=0)
+
+
+def test_the_claims_at_the_designs_own_knee_mass_are_the_studys_claims():
+    """What lets reproduce take the mass-range column's own-mass entry from the study's claims
+    instead of computing them again: the same design, the same figures, the same verdicts."""
+    from exopin.paper.claims import check_claims, claims_at_mass
+    from exopin.paper.study import study_markers
+
+    cfg = quick_config()
+    assert cfg.base.with_masses(knee=cfg.base.knee.mass) == cfg.base
+    markers = study_markers(cfg)
+    figures = {s.number: compute_figure(s, cfg, markers) for s in all_figures(cfg.base)}
+    own = {c.id: bool(c.holds) for c in check_claims(figures, cfg)}
+    assert claims_at_mass(cfg, cfg.base.knee.mass, set(figures)) == own
+    assert own != claims_at_mass(cfg, 0.6, set(figures))  # a verdict the mass moves (fig8-db-grows-with-mass)

@@ -60,8 +60,23 @@ def recorded_command(words: list[str]) -> str:
     return shlex.join(["exopin", *out])
 
 
+WARM_UP = "exopin.paper.plot:warm_up"
+"""What each worker loads as it starts (matplotlib and the study), while this process loads the study."""
+
+
 def run(args) -> int:
     from exopin.io import check_output_dir
+    from exopin.dynamics.trajectory import check_samples
+    from exopin.jobs import Scheduler, pool_size
+
+    check_output_dir(args.output, create=False)
+    check_samples(args.samples)
+    # the workers start now: each loads matplotlib and the study while this process does the same
+    with Scheduler(pool_size(args.jobs) - 1, prepare=WARM_UP).start() as jobs:
+        return _run(args, jobs)
+
+
+def _run(args, jobs) -> int:
     from exopin.paper import StudyConfig, reproduce
     from exopin.analysis.sweep import omega_grid
     from exopin.dynamics.trajectory import check_samples
@@ -72,7 +87,6 @@ def run(args) -> int:
     from exopin.limits import check_work
     from exopin.paper.reproduce import MIN_OMEGAS
 
-    check_output_dir(args.output, create=False)
     samples = check_samples(args.samples)
     if not MIN_OMEGAS <= args.n_omega <= 100_000:
         raise TrajectoryError(f"n-omega: must be an integer in [{MIN_OMEGAS}, 100000] (the study locates "
@@ -98,6 +112,6 @@ def run(args) -> int:
     paths = reproduce(args.output, config=cfg, sensitivity=not args.no_sensitivity, freeswing=args.freeswing,
                       progress=False if args.quiet else None, verbose=args.verbose and not args.quiet,
                       command=recorded_command(getattr(args, "argv", ["reproduce", "-o", args.output])),
-                      workers=args.jobs)
+                      jobs=jobs)
     print(f"wrote {len(paths)} files to {args.output} (open {paths['report.html']})")
     return 0

@@ -343,7 +343,6 @@ def simulate_batch(legs: Sequence[LegModel | LegDesign | str | None], q0s, qd0s=
 
 
 def _integrate(legs, q0, qd0, duration, dt, coulomb, viscous, rtol, atol, max_events, progress):
-    from scipy.optimize import brentq
     from tqdm.std import tqdm  # text bars: no ipywidgets needed in a notebook
 
     T = _tableau()
@@ -485,6 +484,8 @@ def _integrate(legs, q0, qd0, duration, dt, coulomb, viscous, rtol, atol, max_ev
 
                 def ev(tt, m=m, j=j, sl=sl, kk=kk):
                     return dyn.event_values(dense(m, np.array([tt])), stuck[kk], sign[kk], kk)[0, j, sl]
+
+                from scipy.optimize import brentq  # here: a swing without a stick-slip event needs no SciPy optimiser
 
                 roots.append((brentq(ev, t_old[m], t_end[m], xtol=4 * _EPS, rtol=4 * _EPS), j))
             te, j = min(roots)

@@ -520,16 +520,19 @@ def _mass_note(by_mass: dict[float, dict[str, bool]], cid: str) -> tuple[bool | 
 
 def claims_table(figures: dict[int, FigureData], cfg: StudyConfig, *,
                  mass_range: tuple[float, ...] | None = KNEE_MASS_RANGE,
-                 by_mass: dict[float, dict[str, bool]] | None = None) -> pd.DataFrame:
+                 by_mass: dict[float, dict[str, bool]] | None = None,
+                 rows: list[Claim] | None = None) -> pd.DataFrame:
     """Every checked claim as a table with the columns :data:`COLUMNS`.
 
     ``paper_value`` quotes the paper (:data:`PAPER_QUOTES`, ``source`` says where);
     ``margin`` > 0 means inside the tolerance; ``holds_for_mass_range`` repeats the
     check with m_knee at each value of ``mass_range`` (None: not computed, the
     column is empty). ``by_mass``: those checks already made
-    (:func:`claims_at_masses` of ``mass_range`` and the figures given).
+    (:func:`claims_at_masses` of ``mass_range`` and the figures given); ``rows``: the claims
+    already checked (:func:`check_claims` of the figures given).
     """
-    rows = check_claims(figures, cfg)
+    if rows is None:
+        rows = check_claims(figures, cfg)
     if by_mass is None:
         by_mass = claims_at_masses(cfg, mass_range, figure_numbers=set(figures)) if mass_range else {}
     records = []

@@ -83,7 +83,8 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
                              factors=(0.5, 0.7071, 1.0, 1.4142, 2.0),
                              release_deg: float = 1.0, duration: float = 10.0,
                              transparency: bool = True, progress: bool | None = False,
-                             verbose: bool = False, integrator: str = "batch") -> ReportSection:
+                             verbose: bool = False, integrator: str = "batch",
+                             figure: bool = True) -> ReportSection:
     """The free-swing section of ``exopin reproduce``: simulated natural frequencies against
     the trends of the paper's Figs. 5 and 7.
 
@@ -100,6 +101,9 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
     20 deg release of ``base`` and of its N = 50 variant with every friction on.
     ``integrator`` (one of :data:`~exopin.analysis.modes.INTEGRATORS`) integrates the swings;
     the section names it.
+
+    ``figure=False`` leaves the main figure undrawn (``figure`` None; draw it from the
+    ``trends`` table with :func:`~exopin.plots.freeswing.plot_frequency_trends`).
 
     ``progress`` / ``verbose``: the simulations' own progress (:class:`exopin.progress.Stages`:
     one stage per variable and factor; the whole takes 15-30 s).
@@ -133,7 +137,7 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
     for row in rows:
         row["variable"], row["R"] = keys[row["case"]]
     table = pd.DataFrame(rows)
-    fig = plot_frequency_trends(table)
+    fig = plot_frequency_trends(table) if figure else None
 
     def trend(var, col):
         g = table[table["variable"] == var].sort_values("R")
@@ -210,7 +214,7 @@ def freeswing_report_section(base: LegDesign = EXOROBOWALKER, *,
         "(2m, 2Je) has the standard design's natural frequencies."),
     ]
     tables: dict[str, Any] = {"trends": table}
-    figures: dict[str, Any] = {"trends": fig}
+    figures: dict[str, Any] = {"trends": fig} if figure else {}
     if transparency:
         md += _transparency_markdown(base, tables, figures, release_deg, duration, integrator)
     return ReportSection("\n".join(md) + "\n", fig, tables, figures)

@@ -30,6 +30,12 @@ FIG7_REFERENCE_BAND = 0.05
 """Fig. 7's length curves leave out factors with |R - 1| <= this: at R = 1 the case is the dB
 reference itself (0 dB at every frequency), so its "frequency of minimum" is not defined."""
 LENGTH_VARIABLES = ("l_Thigh", "l_Shank", "l_Thigh and l_Shank")
+OMEGA_LABEL = "\u03c9 [rad/s]"
+"""The frequency axis label. It and :data:`MARKER_SYMBOLS` are plain text in the font's own
+Greek letters, combining hat and subscripts, not mathtext: mathtext parses and lays out each
+label glyph by glyph at each resolution, a sixth of the time a figure took to draw."""
+MARKER_SYMBOLS = ("\u03c9\u0302\u2081\u2099", "\u03c9\u0302\u2082\u2099")
+"""The markers' symbols in the legends: omega-hat 1n (hip) and 2n (knee) of the paper."""
 LEGEND_ROW_INCHES = 0.2
 """Height of one row of the figure legend below the panels [in]."""
 
@@ -61,10 +67,10 @@ def draw(data: FigureData, config: StudyConfig) -> Figure:
             for i, case in enumerate(spec.cases):
                 ax.plot(w, data.curve(i, metric, panel.joint), color=case.color, lw=1.6, label=case.label)
             jm = 0 if panel.joint == "hip" else 1
-            sym = r"$\hat\omega_{1n}$" if jm == 0 else r"$\hat\omega_{2n}$"
+            sym = MARKER_SYMBOLS[jm]
             ax.axvline(data.markers[jm], color="0.35", ls="--", lw=1.0,
                        label=f"{sym} = {data.markers[jm]:.2f} rad/s")
-            ax.set_xlabel(r"$\omega$ [rad/s]")
+            ax.set_xlabel(OMEGA_LABEL)
             ax.set_ylabel(LABELS[metric])
             ax.set_title(f"({panel.letter}) {JOINT_TITLES[panel.joint]}", loc="left")
             ax.set_xlim(w[0], w[-1])
@@ -97,10 +103,10 @@ def _draw_minfreq(data: FigureData) -> Figure:
                 continue  # no minimum in the band: not shown (the paper omits N on the hip)
             # NaN breaks the line: a left-out point is a gap, not a straight line across it
             ax.plot(r, y, ls="-", lw=0.8, marker=case.marker, color=case.color, label=case.label)
-        sym = r"$\hat\omega_{1n}$" if j == 0 else r"$\hat\omega_{2n}$"
+        sym = MARKER_SYMBOLS[j]
         ax.axhline(data.markers[j], color="0.35", ls="--", lw=1.0, label=f"{sym} = {data.markers[j]:.2f} rad/s")
         ax.set_xlabel("factor R")
-        ax.set_ylabel(r"$\omega$ of minimum magnitude torque [rad/s]")
+        ax.set_ylabel("\u03c9 of minimum magnitude torque [rad/s]")
         ax.set_title(f"({'ab'[j]}) {joint}", loc="left")
         style.value_ticks(ax.yaxis)
         ax.legend(fontsize=7.5, loc="upper right")  # not "best": its search costs more than the plot
@@ -116,12 +122,12 @@ def render(data: FigureData, config: StudyConfig) -> tuple[bytes, bytes]:
 
 
 def warm_up() -> None:
-    """Import matplotlib's Agg backend and load the figures' font and mathtext fonts (what
+    """Import matplotlib's Agg backend and load the figures' font (what
     :func:`render` needs first): what a worker of ``reproduce`` does as it starts, while the
     main process computes the study."""
     with style.context():
         fig = _agg_figure(figsize=(1, 1))
-        fig.text(0.5, 0.5, r"$\omega$ 0")
+        fig.text(0.5, 0.5, OMEGA_LABEL + " 0")
         fig.canvas.draw()
 
 

@@ -20,12 +20,13 @@ import pandas as pd
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_bytes, verify_digest
+from exopin.dynamics.regressor import kinematic_model
 from exopin.dynamics.trajectory import PaperSwing
 from exopin.leg.urdf import render_urdf
 from exopin.paper import report as rp
-from exopin.paper.claims import KNEE_MASS_RANGE, claims_at_mass, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
+from exopin.paper.claims import KNEE_MASS_RANGE, check_claims, claims_at_mass, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
 from exopin.paper.figures import all_figures, fig8, fig10
-from exopin.paper.jobs import Done, Scheduler, pool_size
+from exopin.jobs import Scheduler, pool_size
 from exopin.paper.plot import FIG7_REFERENCE_BAND, draw, figure_bytes, render, warm_up
 from exopin.paper.provenance import provenance
 from exopin.progress import Stages
@@ -131,20 +132,33 @@ def _verified(entry: object, digest: str, *paths: Path) -> bool:
 
 
 def freeswing_job(base: LegDesign, progress=False, verbose: bool = False) -> tuple[str, dict[str, bytes], bytes]:
-    """The free-swing section of the report: ``(markdown, {csv name: bytes}, png bytes)``
-    (a job for a worker process: only bytes travel back)."""
+    """The free-swing section of the report: ``(markdown, {csv name: bytes}, png bytes)``."""
+    markdown, tables, trends = freeswing_tables(base, progress, verbose)
+    return markdown, tables, trends_png(trends)
+
+
+def freeswing_tables(base: LegDesign, progress=False, verbose: bool = False) -> tuple[str, dict[str, bytes], pd.DataFrame]:
+    """The free-swing section without its figure: ``(markdown, {csv name: bytes}, trends table)``."""
     from exopin.paper.freeswing import freeswing_report_section
 
-    section = freeswing_report_section(base=base, transparency=False, progress=progress, verbose=verbose)
-    png = figure_bytes(section.figure, "png")
+    section = freeswing_report_section(base=base, transparency=False, progress=progress, verbose=verbose,
+                                       figure=False)
     tables = {f"freeswing_{name}.csv": table_bytes(df, allow_nan=True) for name, df in section.tables.items()}
-    return section.markdown, tables, png
+    return section.markdown, tables, section.tables["trends"]
+
+
+def trends_png(trends: pd.DataFrame) -> bytes:
+    """The free-swing section's figure (simulated vs linearised natural frequencies) as PNG bytes."""
+    from exopin.plots.freeswing import plot_frequency_trends
+
+    return figure_bytes(plot_frequency_trends(trends), "png")
 
 
 def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER, config: StudyConfig | None = None,
               sensitivity: bool = True, freeswing: bool = False,
               progress: bool | None = None, verbose: bool = False,
-              command: str | None = None, workers: int | None = None) -> dict[str, Path]:
+              command: str | None = None, workers: int | None = None,
+              jobs: Scheduler | None = None) -> dict[str, Path]:
     """Regenerate the paper's Figs. 4-10, their CSVs, the claims table and the report.
 
     Args:
@@ -162,6 +176,9 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
             and compute the free-swing section while this one computes the study, then takes
             back the queued jobs (None: the CPUs this process may use; 1: all here). The files
             are the same bytes whatever the number.
+        jobs: a :class:`~exopin.jobs.Scheduler` already started (its workers prepared with
+            :func:`~exopin.paper.plot.warm_up` while the caller loaded the study), used instead
+            of making one of ``workers``; the caller stops it.
 
     Returns:
         Output name -> path.
@@ -187,17 +204,26 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         check_planned(folder, cfg, sensitivity=sensitivity, freeswing=freeswing)
     folder = check_output_dir(outdir)
     remove_stale_temps(folder)
-    with Scheduler(pool_size(workers) - 1, prepare=warm_up) as jobs:
-        paths = _reproduce(folder, cfg, sensitivity, freeswing, progress, verbose, command, jobs)
-    return paths
+    if jobs is not None:
+        return _reproduce(folder, cfg, sensitivity, freeswing, progress, verbose, command, jobs)
+    _load_shared(cfg)
+    with Scheduler(pool_size(workers) - 1, prepare=warm_up) as own:
+        return _reproduce(folder, cfg, sensitivity, freeswing, progress, verbose, command, own)
+
+
+def _load_shared(cfg: StudyConfig) -> None:
+    """Load, before the workers fork, what this process and the free swing in a worker both need
+    (SciPy's linear algebra for the natural frequencies and modes; the template model behind
+    :func:`~exopin.dynamics.kinematic_model`), so that it is loaded once, not once in each."""
+    import scipy.linalg  # noqa: F401
+
+    kinematic_model(cfg.base)
 
 
 def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: bool, progress, verbose: bool,
                command: str | None, jobs: Scheduler) -> dict[str, Path]:
     manifest = _manifest(folder)
     paths: dict[str, Path] = {}
-    # the free swing (the longest job) starts first, in a worker, while the study is computed here
-    swing_job = jobs.submit(freeswing_job, cfg.base) if freeswing and jobs.parallel else None
     specs = all_figures(cfg.base)
     markers = study_markers(cfg)
     figures: dict[int, FigureData] = {}
@@ -230,11 +256,17 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
         csv_path, png_path, svg_path = (folder / f"{spec.key}.{x}" for x in ("csv", "png", "svg"))
         entry = manifest.get(spec.key)
         done = _verified(entry, digest, png_path, svg_path)
-        job = None if done else jobs.submit(render, data, cfg)
+        job = None if done else jobs.submit(render, data, cfg, away=True)  # drawn by a worker
         pending.append((spec, digest, csv, job, entry))
         paths.update({f"{spec.key}.csv": csv_path, f"{spec.key}.png": png_path, f"{spec.key}.svg": svg_path})
         flush(block=False)
 
+    # the free swing here, while the workers draw; its figure is theirs too
+    swing = None
+    if freeswing:
+        # (its own progress only when it runs alone, as before the workers)
+        markdown, swing_tables, trends = freeswing_tables(cfg.base, *(() if jobs.parallel else (progress, verbose)))
+        swing = markdown, swing_tables, jobs.submit(trends_png, trends, away=True)
     urdf_dir = folder / "urdf"
     urdf_dir.mkdir(exist_ok=True)
     remove_stale_temps(urdf_dir)
@@ -245,8 +277,10 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
     flush(block=False)
 
     # the claims at each m_knee of the range: jobs for the workers, while this process does the rest
+    # (at the design's own m_knee they are the study's own claims: the same design, the same figures)
+    own_mass = cfg.base.knee.mass
     mass_jobs = {float(mk): jobs.submit(claims_at_mass, cfg, mk, set(figures))
-                 for mk in (KNEE_MASS_RANGE if sensitivity else ())}
+                 for mk in (KNEE_MASS_RANGE if sensitivity else ()) if mk != own_mass}
     tables = {"frequencies.csv": frequencies_table(cfg)}
     if sensitivity:
         tables["sensitivity_masses.csv"] = sensitivity_masses(cfg)
@@ -255,8 +289,10 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
         bar.update("phase sensitivity")
     # this process's own work is done: it takes back the queued jobs, last first
     jobs.help()
-    by_mass = {mk: job.result() for mk, job in mass_jobs.items()}
-    tables = {"claims.csv": claims_table(figures, cfg, mass_range=None, by_mass=by_mass), **tables}
+    own = check_claims(figures, cfg)
+    by_mass = {float(mk): ({c.id: bool(c.holds) for c in own} if mk == own_mass else mass_jobs[float(mk)].result())
+               for mk in (KNEE_MASS_RANGE if sensitivity else ())}
+    tables = {"claims.csv": claims_table(figures, cfg, mass_range=None, by_mass=by_mass, rows=own), **tables}
     bar.update("claims" + (" (and at m_knee 0.6 ... 1.6 kg)" if sensitivity else ""))
     for name, df in tables.items():
         _write_if_changed(folder / name, table_bytes(df, allow_nan=True))
@@ -265,9 +301,9 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
     flush(block=True)  # the figures the workers were still rendering
 
     title, blocks = report_blocks(cfg, figures, tables)
-    if freeswing:
-        markdown, swing_tables, png = (swing_job or Done(freeswing_job(cfg.base, progress, verbose))).result()
-        _write_if_changed(folder / "freeswing.png", png)
+    if swing is not None:
+        markdown, swing_tables, png_job = swing
+        _write_if_changed(folder / "freeswing.png", png_job.result())
         for name, data in swing_tables.items():
             _write_if_changed(folder / name, data)
         blocks += [rp.Block("markdown", markdown),

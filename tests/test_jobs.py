@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from exopin.paper.jobs import Done, Scheduler
+from exopin.jobs import Done, Scheduler
 
 RAN_HERE: list[int] = []
 PREPARED: list[str] = []
@@ -127,3 +127,65 @@ def test_without_workers_every_job_runs_at_once():
     jobs = Scheduler(0)
     job = jobs.submit(_quick, 1)
     assert isinstance(job, Done) and job.done() and job.result() == (1, os.getpid())
+
+
+def _pid() -> int:
+    return os.getpid()
+
+
+def test_away_jobs_are_never_taken_back_while_a_worker_lives(gate):
+    """help() leaves the ``away`` jobs to the worker; result() of one waits for the worker."""
+    RAN_HERE.clear()
+    with Scheduler(1) as jobs:
+        first = jobs.submit(_blocked, str(gate))
+        away = [jobs.submit(_quick, k, away=True) for k in range(3)]
+        mine = jobs.submit(_quick, 9)
+        jobs.help()
+        assert RAN_HERE == [9] and mine.result() == (9, os.getpid())
+        assert not any(j.done() for j in away)
+        gate.set()
+        results = [j.result() for j in away]
+    assert [k for k, _ in results] == [0, 1, 2]
+    assert all(pid not in (os.getpid(),) for _, pid in results) and RAN_HERE == [9]
+    assert first.result() != os.getpid()
+
+
+def test_a_worker_is_handed_one_away_job_ahead_and_no_other(gate):
+    with Scheduler(1) as jobs:
+        jobs.submit(_blocked, str(gate))
+        ahead = jobs.submit(_quick, 1, away=True)
+        behind = jobs.submit(_quick, 2, away=True)
+        plain = jobs.submit(_quick, 3)
+        assert ahead.future is not None  # one more away job in the worker's queue
+        assert behind.future is None and plain.future is None
+        gate.set()
+        assert [j.result()[0] for j in (ahead, behind, plain)] == [1, 2, 3]
+
+
+def test_away_jobs_run_here_once_the_workers_are_gone(gate):
+    """A pool that refuses jobs (shut down or broken) leaves them to this process: no wait forever."""
+    with Scheduler(1) as jobs:
+        jobs.submit(_blocked, str(gate))
+        jobs.submit(_quick, 0, away=True)  # handed ahead
+        queued = jobs.submit(_quick, 5, away=True)
+        jobs.pool.shutdown(wait=False, cancel_futures=True)
+        gate.set()
+        for _ in range(1000):  # the pool refuses the next job once the worker's are done
+            if jobs.broken:
+                break
+            time.sleep(0.01)
+        assert jobs.broken
+        assert queued.result() == (5, os.getpid())
+
+
+def test_start_forks_the_workers_before_any_job_and_prepare_may_be_named():
+    with Scheduler(1, prepare=f"{__name__}:_note_prepared") as jobs:
+        jobs.start()
+        pids = list(jobs.pool._processes)
+        assert pids and os.getpid() not in pids  # forked now, not at the first job
+        seen = jobs.submit(_prepared).result()
+    assert seen == (["named"], True) and PREPARED == []
+
+
+def _note_prepared() -> None:
+    PREPARED.append("named")

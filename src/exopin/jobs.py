@@ -5,7 +5,10 @@ handed out can no longer be cancelled, so the process that made the pool could n
 back once its own work is done, and would sit idle while a worker runs two jobs in turn.
 :class:`Scheduler` gives the pool a job only when a worker is free; every other job waits
 in its queue, from which this process takes them back (:meth:`Scheduler.help`), the last
-first, while the workers take them in order.
+first, while the workers take them in order. A job submitted ``away`` (drawing a figure: this
+process would first have to load what a worker loaded as it started) is never taken back while
+a worker lives; a worker is handed one such job ahead, so that it does not wait for this
+process between two of them.
 """
 
 from __future__ import annotations
@@ -35,9 +38,10 @@ class Job:
     """A call ``fn(*args)`` queued in a :class:`Scheduler`: run by a worker of its pool, or
     here if this process takes it back first."""
 
-    def __init__(self, scheduler: Scheduler, fn, args: tuple):
-        self.scheduler, self.fn, self.args = scheduler, fn, args
+    def __init__(self, scheduler: Scheduler, fn, args: tuple, away: bool = False):
+        self.scheduler, self.fn, self.args, self.away = scheduler, fn, args, away
         self.future = None  # set when handed to a worker
+        self.handed = threading.Event()  # set with the future
         self.local: Done | None = None  # set when run here
 
     def run_here(self) -> None:
@@ -45,8 +49,11 @@ class Job:
 
     def result(self):
         """The job's value: run here if still queued, else the worker's (waiting for it)."""
-        if self.local is None and not self.scheduler.take(self):
-            return self.future.result()
+        while self.local is None:
+            if self.scheduler.take(self):
+                break
+            if self.handed.wait(0.1):  # a worker has it (or will: an ``away`` job waits its turn)
+                return self.future.result()
         return self.local.value
 
     def done(self) -> bool:
@@ -71,8 +78,9 @@ class Scheduler:
     """Feeds a pool of ``workers`` processes one job per free worker (``workers`` 0: every job
     runs here at once).
 
-    The pool is made at the first job; each worker runs ``prepare()`` as it starts (what the jobs
-    will need, loaded there while this process goes on with its own work). Use as a
+    The pool is made at the first job (or at :meth:`start`); each worker runs ``prepare()`` as it
+    starts (what the jobs will need, loaded there while this process goes on with its own work;
+    ``prepare`` may be a ``"module:function"`` name, imported by the worker). Use as a
     context manager: on leaving, the workers are waited for, or killed if the block raised
     (interrupted or failed: no worker outlives the run).
     """
@@ -82,6 +90,7 @@ class Scheduler:
         self.pool = None
         self.queue: collections.deque[Job] = collections.deque()
         self.busy = 0
+        self.broken = False  # the pool refused a job: every job may run here
         self.lock = threading.RLock()  # a callback may run inside submit (an already finished job)
 
     @property
@@ -95,13 +104,20 @@ class Scheduler:
     def __exit__(self, kind, value, tb) -> None:
         self.stop(kill=kind is not None)
 
-    def submit(self, fn, *args) -> Job | Done:
-        """Queue ``fn(*args)`` (run it now, here, without workers)."""
+    def start(self) -> Scheduler:
+        """Start the workers now (they run ``prepare`` while this process goes on), not at the first job."""
+        if self.parallel and self.pool is None:
+            self.pool = worker_pool(self.slots, self.prepare)
+            self.pool.submit(int)  # the pool forks its workers at its first call
+        return self
+
+    def submit(self, fn, *args, away: bool = False) -> Job | Done:
+        """Queue ``fn(*args)`` (run it now, here, without workers). ``away``: for a worker only;
+        this process runs it only if the workers are gone."""
         if not self.parallel:
             return Done(fn(*args))
-        if self.pool is None:
-            self.pool = worker_pool(self.slots, self.prepare)
-        job = Job(self, fn, args)
+        self.start()
+        job = Job(self, fn, args, away)
         with self.lock:
             self.queue.append(job)
             self._dispatch()
@@ -109,14 +125,17 @@ class Scheduler:
 
     def _dispatch(self) -> None:
         with self.lock:
-            while self.busy < self.slots and self.queue:
+            # one job per worker, and one more ahead if it is for a worker only
+            while self.queue and self.busy < self.slots * (2 if self.queue[0].away else 1):
                 job = self.queue.popleft()
                 try:
                     job.future = self.pool.submit(job.fn, *job.args)
-                except RuntimeError:  # the pool was shut down (an interrupted run): the job stays here
+                except RuntimeError:  # the pool was shut down or broken: the job stays here
                     self.queue.appendleft(job)
+                    self.broken = True
                     return
                 self.busy += 1
+                job.handed.set()
                 job.future.add_done_callback(self._finished)
 
     def _finished(self, _future) -> None:
@@ -125,22 +144,30 @@ class Scheduler:
             self._dispatch()
 
     def take(self, job: Job) -> bool:
-        """Run ``job`` here if no worker has it yet; True if it ran here."""
+        """Run ``job`` here if no worker has it yet (and it is not ``away`` while the workers
+        live); True if it ran here."""
         with self.lock:
+            if job.future is not None or job.local is not None:
+                return False
+            if job.away and self.pool is not None and not self.broken:
+                return False
             try:
                 self.queue.remove(job)
             except ValueError:
-                return False
+                pass  # dropped by stop(): nobody else will run it
         job.run_here()
         return True
 
     def help(self) -> None:
-        """Run here, the last first, the jobs no worker has started, until none is left."""
+        """Run here, the last first, the jobs no worker has started (but the ``away`` ones),
+        until none is left."""
         while True:
             with self.lock:
-                if not self.queue:
+                mine = [j for j in self.queue if not j.away]
+                if not mine:
                     return
-                job = self.queue.pop()
+                job = mine[-1]
+                self.queue.remove(job)
             job.run_here()
 
     def stop(self, *, kill: bool) -> None:
@@ -148,7 +175,7 @@ class Scheduler:
         the queued jobs."""
         with self.lock:
             self.queue.clear()
-        pool, self.pool = self.pool, None
+            pool, self.pool = self.pool, None
         if pool is None:
             return
         if kill:
@@ -188,5 +215,10 @@ def _worker_start(parent: int, prepare=None) -> None:
             pass
     if os.getppid() != parent:  # the main process died before the line above
         os._exit(1)
+    if isinstance(prepare, str):  # "module:function", imported here (the parent may not have it)
+        import importlib
+
+        module, _, name = prepare.partition(":")
+        prepare = getattr(importlib.import_module(module), name)
     if prepare is not None:
         prepare()
