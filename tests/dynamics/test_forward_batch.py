@@ -205,3 +205,22 @@ def test_report_section_names_its_integrator():
         freeswing_report_section(integrator="euler", transparency=False)
     sec = freeswing_report_section(factors=(1.0,), duration=3.0, transparency=False)
     assert "forward_batch" in sec.markdown and "vectorised DOP853" in sec.markdown
+
+
+def test_the_tableau_is_scipys_and_loads_without_the_scipy_integrate_package():
+    """The DOP853 coefficients read from SciPy's module file are SciPy's to the bit, and reading
+    them runs no ``scipy.integrate`` package import (a third of a second), in a fresh process."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, numpy as np\n"
+        "from exopin.dynamics import forward_batch as fb\n"
+        "mine = fb._tableau()\n"
+        "print(sorted(m for m in sys.modules if m.startswith('scipy.integrate')))\n"
+        "from scipy.integrate._ivp import dop853_coefficients as c\n"
+        "n = c.N_STAGES\n"
+        "ref = dict(A=c.A[:n, :n], B=c.B, C=c.C[:n], E3=c.E3, E5=c.E5, D=c.D, A_EXTRA=c.A[n + 1:])\n"
+        "print(mine['n'] == n and all(np.array_equal(mine[k], v) for k, v in ref.items()))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
+    assert out.stdout.split() == ["[]", "True"], out.stdout

@@ -53,8 +53,10 @@ Tests hold the batch against the reference to 1e-8 rad on the report's cases.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
+from pathlib import Path
 from typing import Sequence
 
 import numpy as np
@@ -77,11 +79,34 @@ _EPS = np.finfo(float).eps
 
 
 def _tableau():
-    from scipy.integrate._ivp import dop853_coefficients as c
-
+    c = _dop853_coefficients()
     n = c.N_STAGES
     return dict(A=c.A[:n, :n], B=c.B, C=c.C[:n], E3=c.E3, E5=c.E5, D=c.D,
                 A_EXTRA=c.A[n + 1:], C_EXTRA=c.C[n + 1:], n=n)
+
+
+@functools.cache
+def _dop853_coefficients():
+    """SciPy's DOP853 tableau (the reference integrator's own numbers), read from its module file
+    alone: importing it as ``scipy.integrate._ivp.dop853_coefficients`` runs the whole
+    ``scipy.integrate`` package first (its quadratures, boundary-value solver and SciPy's
+    optimisers), a third of a second for a table of constants."""
+    import importlib.util
+    import sys
+
+    name = "scipy.integrate._ivp.dop853_coefficients"
+    if name in sys.modules:
+        return sys.modules[name]
+    scipy_spec = importlib.util.find_spec("scipy")
+    path = Path(scipy_spec.origin).parent / "integrate" / "_ivp" / "dop853_coefficients.py"
+    spec = importlib.util.spec_from_file_location("exopin._dop853_coefficients", path)
+    if spec is None or not path.is_file():  # another layout: the package import
+        from scipy.integrate._ivp import dop853_coefficients
+
+        return dop853_coefficients
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 class PlanarLegs:
