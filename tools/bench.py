@@ -469,14 +469,27 @@ def _timed(cmd: list[str], env: dict[str, str], out: str) -> dict:
 
 
 def _same_outputs(a: Path, b: Path) -> dict:
-    """Study CSVs byte for byte; free-swing tables to 1e-6 relative (another integrator may differ)."""
+    """Study CSVs byte for byte; free-swing tables to 1e-6 relative (another integrator may differ);
+    a table whose columns changed between the two (a baseline from before a column was added) is
+    compared on the columns both have, cell for cell (``columns_changed``)."""
     import pandas as pd
 
     names = sorted(p.name for p in a.glob("*.csv"))
-    differ, close = [], {}
+    differ, close, changed = [], {}, {}
     for name in names:
         if not (b / name).is_file():
             differ.append(name)
+            continue
+        x, y = (pd.read_csv(p / name, dtype=str, keep_default_na=False) for p in (a, b))
+        if list(x.columns) != list(y.columns):
+            common = [c for c in y.columns if c in x.columns]
+            cells = int((x[common] != y[common]).to_numpy().sum()) if len(x) == len(y) else None
+            changed[name] = {"only_this": [c for c in x.columns if c not in common],
+                             "only_baseline": [c for c in y.columns if c not in common],
+                             "rows": [len(x), len(y)], "common_cells_differ": cells,
+                             "differ_in": sorted({c for c in common if len(x) == len(y) and (x[c] != y[c]).any()})}
+            if cells != 0:
+                differ.append(name)
         elif name.startswith("freeswing_"):
             x, y = pd.read_csv(a / name), pd.read_csv(b / name)
             num = x.select_dtypes("number").columns
@@ -486,7 +499,7 @@ def _same_outputs(a: Path, b: Path) -> dict:
                 differ.append(name)
         elif (a / name).read_bytes() != (b / name).read_bytes():
             differ.append(name)
-    return {"csv_files": len(names), "differ": differ, "freeswing_max_rel_diff": close}
+    return {"csv_files": len(names), "differ": differ, "freeswing_max_rel_diff": close, "columns_changed": changed}
 
 
 def run_main_job(baseline: str, repeat: int, tmp: str) -> dict:
