@@ -26,7 +26,6 @@ console script itself (bad OUTDIR: exit status and stderr).
 from __future__ import annotations
 
 import html
-import importlib
 import json
 import os
 import re
@@ -383,34 +382,32 @@ def _assert_complete(folder: Path, reference: dict[str, bytes]) -> None:
 
 @pytest.mark.slow
 def test_interrupted_run_leaves_complete_files_and_a_rerun_finishes(quick, tmp_path, monkeypatch):
-    from exopin.paper import plot
+    from exopin.plots import style
 
     reference = files(quick[0])
-    mod = importlib.import_module("exopin.paper.reproduce")  # the module (exopin.paper.reproduce is the function)
     out = tmp_path / "out"
     cfg = quick_config()
-    real_bytes, real_fsync = plot.figure_bytes, os.fsync
+    real_bytes, real_fsync = style.figure_bytes, os.fsync
 
     # 1. interrupted between the first figure's PNG and its SVG
     calls = []
 
-    def figure_bytes(fig, fmt):
+    def figure_bytes(fig, fmt="png", **kw):
         calls.append(fmt)
         if len(calls) == 2:
             raise KeyboardInterrupt
-        return real_bytes(fig, fmt)
+        return real_bytes(fig, fmt, **kw)
 
-    monkeypatch.setattr(mod, "figure_bytes", figure_bytes)
-    monkeypatch.setattr(plot, "figure_bytes", figure_bytes)
+    monkeypatch.setattr(style, "figure_bytes", figure_bytes)
     with pytest.raises(KeyboardInterrupt):
         reproduce(out, config=cfg, sensitivity=False, progress=False, workers=1)
-    # a figure's PNG and SVG are both rendered before either is written (plot.render)
+    assert calls == ["png", "svg"]
+    # a figure's PNG and SVG are both rendered before either is written (panels.render)
     assert sorted(files(out)) == []
     _assert_complete(out, reference)
 
     # 2. interrupted inside a write: the fifth fsync (fig5.png, after fig4's PNG, SVG, CSV and manifest)
-    monkeypatch.setattr(mod, "figure_bytes", real_bytes)
-    monkeypatch.setattr(plot, "figure_bytes", real_bytes)
+    monkeypatch.setattr(style, "figure_bytes", real_bytes)
     syncs = []
 
     def fsync(fd):

@@ -60,8 +60,9 @@ def recorded_command(words: list[str]) -> str:
     return shlex.join(["exopin", *out])
 
 
-WARM_UP = "exopin.paper.plot:warm_up"
-"""What each worker loads as it starts (matplotlib and the study), while this process loads the study."""
+WARM_UP = "exopin.plots.panels:warm_up"
+"""What each worker loads as it starts (matplotlib and its fonts: it is sent the figures' numbers,
+not the study), while this process loads the study."""
 
 
 def run(args) -> int:
@@ -71,7 +72,7 @@ def run(args) -> int:
 
     check_output_dir(args.output, create=False)
     check_samples(args.samples)
-    # the workers start now: each loads matplotlib and the study while this process does the same
+    # the workers start now: each loads matplotlib while this process loads the study
     with Scheduler(pool_size(args.jobs) - 1, prepare=WARM_UP).start() as jobs:
         return _run(args, jobs)
 

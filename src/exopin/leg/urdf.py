@@ -180,6 +180,11 @@ def exo_xacro_args(design, *, mujoco: bool = True) -> dict[str, str]:
     return args
 
 
+def render_urdfs(designs) -> list[str]:
+    """:func:`render_urdf` of each design (with the defaults): one job of ``reproduce``'s workers."""
+    return [render_urdf(d) for d in designs]
+
+
 def render_urdf(design, *, mujoco: bool = True, template: str | None = None) -> str:
     """Render a design to URDF text (deterministic; cached by the xacro arguments).
 

@@ -10,13 +10,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from exopin.plots import style
+from exopin.plots import panels, style
+from exopin.plots.panels import Line, Panel, Plot, Rule
 from exopin.plots.style import METRIC_LABELS, SAVE_METADATA
 
 if TYPE_CHECKING:  # matplotlib is imported where a figure is drawn (a worker, not the main process)
     from matplotlib.figure import Figure
 
-__all__ = ["LABELS", "JOINT_TITLES", "SAVE_METADATA", "draw", "figure_bytes"]
+__all__ = ["LABELS", "JOINT_TITLES", "SAVE_METADATA", "draw", "figure_bytes", "figure_plot", "render"]
 
 from exopin.paper.figures import FigureSpec
 from exopin.paper.study import FigureData, StudyConfig
@@ -26,6 +27,8 @@ LABELS = METRIC_LABELS
 JOINT_TITLES = {"hip": "hip", "knee": "knee"}
 PNG_DPI = 160
 """Resolution of the report's PNG figures [dpi]."""
+FORMATS = ("png", "svg")
+"""The files of each figure, in :func:`render`'s order."""
 FIG7_REFERENCE_BAND = 0.05
 """Fig. 7's length curves leave out factors with |R - 1| <= this: at R = 1 the case is the dB
 reference itself (0 dB at every frequency), so its "frequency of minimum" is not defined."""
@@ -40,61 +43,46 @@ LEGEND_ROW_INCHES = 0.2
 """Height of one row of the figure legend below the panels [in]."""
 
 
-def _agg_figure(**kwargs) -> Figure:
-    """A figure outside pyplot (:func:`exopin.plots.style.new_figure`) on its own Agg canvas:
-    its layout pass and its PNG share one renderer (and its text-metrics cache) instead of a
-    throw-away draw to find a renderer; the bytes are the same."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    fig = style.new_figure(**kwargs)
-    FigureCanvasAgg(fig)
-    return fig
+MARKER_RULE = {"color": "0.35", "ls": "--", "lw": 1.0}
+"""Style of the marker frequencies' dashed lines."""
 
 
-def draw(data: FigureData, config: StudyConfig) -> Figure:
-    """Draw a figure in the paper's panel layout."""
+def figure_plot(data: FigureData, config: StudyConfig) -> Plot:
+    """The figure as plain numbers (:class:`exopin.plots.panels.Plot`): what :func:`draw` draws,
+    and what a worker of ``reproduce`` is sent."""
     spec: FigureSpec = data.spec
-    with style.context():
-        if spec.kind == "minfreq":
-            return _draw_minfreq(data)
-        rows = len(spec.panels) // 2
-        # a Figure outside pyplot: no backend is chosen or switched (a notebook keeps its own)
-        fig = _agg_figure(figsize=(10, 3.3 * rows + 0.6))
-        axes = fig.subplots(rows, 2, squeeze=False)
-        w = data.result.omegas
-        for ax, panel in zip(axes.flat, spec.panels):
-            metric = config.metric_of(panel.quantity)
-            for i, case in enumerate(spec.cases):
-                ax.plot(w, data.curve(i, metric, panel.joint), color=case.color, lw=1.6, label=case.label)
-            jm = 0 if panel.joint == "hip" else 1
-            sym = MARKER_SYMBOLS[jm]
-            ax.axvline(data.markers[jm], color="0.35", ls="--", lw=1.0,
-                       label=f"{sym} = {data.markers[jm]:.2f} rad/s")
-            ax.set_xlabel(OMEGA_LABEL)
-            ax.set_ylabel(LABELS[metric])
-            ax.set_title(f"({panel.letter}) {JOINT_TITLES[panel.joint]}", loc="left")
-            ax.set_xlim(w[0], w[-1])
-            style.value_ticks(ax.yaxis)
-            if panel.quantity == "db":
-                ax.axhline(0.0, color="0.6", lw=0.8)
-        # one legend for the figure, below the panels: the cases, then both markers
-        handles, labels = axes.flat[0].get_legend_handles_labels()
-        h2, l2 = axes.flat[1].get_legend_handles_labels()
-        handles, labels = handles + h2[-1:], labels + l2[-1:]
-        ncol = min(len(labels), 4)
-        legend_rows = -(-len(labels) // ncol)
-        fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
-        style.fixed_layout(fig, rows, 2, bottom=0.55 + LEGEND_ROW_INCHES * legend_rows)
-        return fig
+    if spec.kind == "minfreq":
+        return _minfreq_plot(data)
+    rows = len(spec.panels) // 2
+    w = data.result.omegas
+    shown = []
+    for panel in spec.panels:
+        metric = config.metric_of(panel.quantity)
+        jm = 0 if panel.joint == "hip" else 1
+        lines = tuple(Line(w, data.curve(i, metric, panel.joint), {"color": case.color, "lw": 1.6, "label": case.label})
+                      for i, case in enumerate(spec.cases))
+        rules = (Rule(float(data.markers[jm]), True,
+                      {**MARKER_RULE, "label": f"{MARKER_SYMBOLS[jm]} = {data.markers[jm]:.2f} rad/s"}),)
+        if panel.quantity == "db":
+            rules += (Rule(0.0, False, {"color": "0.6", "lw": 0.8}),)
+        shown.append(Panel(f"({panel.letter}) {JOINT_TITLES[panel.joint]}", OMEGA_LABEL, LABELS[metric],
+                            lines, rules, title_kwargs={"loc": "left"}, xlim=(float(w[0]), float(w[-1]))))
+    # one legend for the figure, below the panels: the cases, then both markers
+    n_labels = len(spec.cases) + 2
+    ncol = min(n_labels, 4)
+    legend_rows = -(-n_labels // ncol)
+    return Plot((10, 3.3 * rows + 0.6), rows, 2, tuple(shown),
+                layout={"bottom": 0.55 + LEGEND_ROW_INCHES * legend_rows},
+                legend_below={"ncol": ncol, "fontsize": 8, "frameon": False})
 
 
-def _draw_minfreq(data: FigureData) -> Figure:
+def _minfreq_plot(data: FigureData) -> Plot:
     spec = data.spec
-    fig = _agg_figure(figsize=(10, 4.0))
-    axes = fig.subplots(1, 2)
     r = np.asarray(spec.factors)
     near_reference = np.abs(r - 1.0) <= FIG7_REFERENCE_BAND
-    for j, (ax, joint) in enumerate(zip(axes, ("hip", "knee"))):
+    shown = []
+    for j, joint in enumerate(("hip", "knee")):
+        lines = []
         for case in spec.cases:
             y = data.minfreq[case.label][:, j].copy()
             if case.label in LENGTH_VARIABLES:
@@ -102,33 +90,29 @@ def _draw_minfreq(data: FigureData) -> Figure:
             if np.all(np.isnan(y)):
                 continue  # no minimum in the band: not shown (the paper omits N on the hip)
             # NaN breaks the line: a left-out point is a gap, not a straight line across it
-            ax.plot(r, y, ls="-", lw=0.8, marker=case.marker, color=case.color, label=case.label)
-        sym = MARKER_SYMBOLS[j]
-        ax.axhline(data.markers[j], color="0.35", ls="--", lw=1.0, label=f"{sym} = {data.markers[j]:.2f} rad/s")
-        ax.set_xlabel("factor R")
-        ax.set_ylabel("\u03c9 of minimum magnitude torque [rad/s]")
-        ax.set_title(f"({'ab'[j]}) {joint}", loc="left")
-        style.value_ticks(ax.yaxis)
-        ax.legend(fontsize=7.5, loc="upper right")  # not "best": its search costs more than the plot
-    style.fixed_layout(fig, 1, 2)
-    return fig
+            lines.append(Line(r, y, {"ls": "-", "lw": 0.8, "marker": case.marker, "color": case.color,
+                                     "label": case.label}))
+        rule = Rule(float(data.markers[j]), False,
+                    {**MARKER_RULE, "label": f"{MARKER_SYMBOLS[j]} = {data.markers[j]:.2f} rad/s"})
+        shown.append(Panel(f"({'ab'[j]}) {joint}", "factor R", "\u03c9 of minimum magnitude torque [rad/s]",
+                            tuple(lines), (rule,), title_kwargs={"loc": "left"},
+                            # not "best": its search costs more than the plot
+                            legend={"fontsize": 7.5, "loc": "upper right"}))
+    return Plot((10, 4.0), 1, 2, tuple(shown))
+
+
+def draw(data: FigureData, config: StudyConfig) -> Figure:
+    """Draw a figure in the paper's panel layout (:func:`figure_plot`, drawn by
+    :func:`exopin.plots.panels.draw`)."""
+    return panels.draw(figure_plot(data, config))
 
 
 def render(data: FigureData, config: StudyConfig) -> tuple[bytes, bytes]:
-    """Draw a figure once and render it to ``(png, svg)`` bytes (what a worker of
-    :func:`render_pool` returns; the same bytes in any process)."""
-    fig = draw(data, config)
-    return figure_bytes(fig, "png"), figure_bytes(fig, "svg")
+    """Draw a figure once and render it to ``(png, svg)`` bytes (the same bytes in any process)."""
+    return panels.render(figure_plot(data, config), FORMATS, PNG_DPI)  # type: ignore[return-value]
 
 
-def warm_up() -> None:
-    """Import matplotlib's Agg backend and load the figures' font (what
-    :func:`render` needs first): what a worker of ``reproduce`` does as it starts, while the
-    main process computes the study."""
-    with style.context():
-        fig = _agg_figure(figsize=(1, 1))
-        fig.text(0.5, 0.5, OMEGA_LABEL + " 0")
-        fig.canvas.draw()
+warm_up = panels.warm_up
 
 
 def figure_bytes(fig: Figure, fmt: str) -> bytes:

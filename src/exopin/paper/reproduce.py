@@ -22,17 +22,20 @@ from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_bytes, verify_digest
 from exopin.dynamics.regressor import kinematic_model
 from exopin.dynamics.trajectory import PaperSwing
-from exopin.leg.urdf import render_urdf
+from exopin.leg.urdf import render_urdfs
 from exopin.paper import report as rp
 from exopin.paper.claims import KNEE_MASS_RANGE, check_claims, claims_at_mass, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
 from exopin.paper.figures import all_figures, fig8, fig10
 from exopin.jobs import Scheduler, pool_size
-from exopin.paper.plot import FIG7_REFERENCE_BAND, draw, figure_bytes, render, warm_up
+from exopin.paper.plot import FIG7_REFERENCE_BAND, FORMATS, PNG_DPI, figure_plot, warm_up
+from exopin.plots import panels
 from exopin.paper.provenance import provenance
 from exopin.progress import Stages
 from exopin.paper.study import FigureData, StudyConfig, compute_figure, frequencies_table, study_markers
 
 MANIFEST = ".exopin-manifest.json"
+URDF_JOB = 4
+"""Case URDFs per job of the worker pool."""
 MIN_OMEGAS = 5
 """Fewest frequencies of the study grid: minima and bands need neighbours."""
 SENSITIVITY_MASSES = (0.5, 1.0, 1.5, 2.0)
@@ -149,9 +152,9 @@ def freeswing_tables(base: LegDesign, progress=False, verbose: bool = False) -> 
 
 def trends_png(trends: pd.DataFrame) -> bytes:
     """The free-swing section's figure (simulated vs linearised natural frequencies) as PNG bytes."""
-    from exopin.plots.freeswing import plot_frequency_trends
+    from exopin.plots.freeswing import trends_plot
 
-    return figure_bytes(plot_frequency_trends(trends), "png")
+    return panels.render(trends_plot(trends), ("png",), PNG_DPI)[0]
 
 
 def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER, config: StudyConfig | None = None,
@@ -237,7 +240,7 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
             spec, digest, csv, job, entry = pending.pop(0)
             if job is not None:
                 entry = {"data": digest, "files": {}}
-                for fmt, raw in zip(("png", "svg"), job.result()):
+                for fmt, raw in zip(FORMATS, job.result()):
                     path = folder / f"{spec.key}.{fmt}"
                     atomic_write(path, raw)
                     entry["files"][path.name] = {"size": len(raw), "sha256": hashlib.sha256(raw).hexdigest()}
@@ -256,7 +259,8 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
         csv_path, png_path, svg_path = (folder / f"{spec.key}.{x}" for x in ("csv", "png", "svg"))
         entry = manifest.get(spec.key)
         done = _verified(entry, digest, png_path, svg_path)
-        job = None if done else jobs.submit(render, data, cfg, away=True)  # drawn by a worker
+        # drawn by a worker, which is sent the figure's numbers (it loads matplotlib, not the study)
+        job = None if done else jobs.submit(panels.render, figure_plot(data, cfg), FORMATS, PNG_DPI, away=True)
         pending.append((spec, digest, csv, job, entry))
         paths.update({f"{spec.key}.csv": csv_path, f"{spec.key}.png": png_path, f"{spec.key}.svg": svg_path})
         flush(block=False)
@@ -266,34 +270,39 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
     if freeswing:
         # (its own progress only when it runs alone, as before the workers)
         markdown, swing_tables, trends = freeswing_tables(cfg.base, *(() if jobs.parallel else (progress, verbose)))
-        swing = markdown, swing_tables, jobs.submit(trends_png, trends, away=True)
-    urdf_dir = folder / "urdf"
-    urdf_dir.mkdir(exist_ok=True)
-    remove_stale_temps(urdf_dir)
-    for spec in specs:
-        for case in spec.cases if spec.kind == "curves" else ():
-            _write_if_changed(urdf_dir / f"{case.design.name}.urdf", render_urdf(case.design).encode())
-    bar.update("case URDFs")
-    flush(block=False)
+        from exopin.plots.freeswing import trends_plot
 
-    # the claims at each m_knee of the range: jobs for the workers, while this process does the rest
-    # (at the design's own m_knee they are the study's own claims: the same design, the same figures)
-    own_mass = cfg.base.knee.mass
-    mass_jobs = {float(mk): jobs.submit(claims_at_mass, cfg, mk, set(figures))
-                 for mk in (KNEE_MASS_RANGE if sensitivity else ()) if mk != own_mass}
+        swing = markdown, swing_tables, jobs.submit(panels.render, trends_plot(trends), ("png",), PNG_DPI, away=True)
+    # the case URDFs in a few jobs: a worker done drawing takes them in order, this process the
+    # rest, the last first, once its own work is done
+    cases = {case.design.name: case.design for spec in specs for case in (spec.cases if spec.kind == "curves" else ())}
+    names = list(cases)
+    urdf_jobs = [(names[k:k + URDF_JOB], jobs.submit(render_urdfs, [cases[n] for n in names[k:k + URDF_JOB]]))
+                 for k in range(0, len(names), URDF_JOB)]
+
     tables = {"frequencies.csv": frequencies_table(cfg)}
     if sensitivity:
         tables["sensitivity_masses.csv"] = sensitivity_masses(cfg)
         bar.update("mass sensitivity")
         tables["sensitivity_phase.csv"] = sensitivity_phase(cfg)
         bar.update("phase sensitivity")
-    # this process's own work is done: it takes back the queued jobs, last first
-    jobs.help()
+    # the claims at each m_knee of the range, here: the workers load matplotlib, not the study (at the
+    # design's own m_knee they are the study's own claims: the same design, the same figures)
     own = check_claims(figures, cfg)
-    by_mass = {float(mk): ({c.id: bool(c.holds) for c in own} if mk == own_mass else mass_jobs[float(mk)].result())
+    by_mass = {float(mk): ({c.id: bool(c.holds) for c in own} if mk == cfg.base.knee.mass
+                           else claims_at_mass(cfg, mk, set(figures)))
                for mk in (KNEE_MASS_RANGE if sensitivity else ())}
     tables = {"claims.csv": claims_table(figures, cfg, mass_range=None, by_mass=by_mass, rows=own), **tables}
     bar.update("claims" + (" (and at m_knee 0.6 ... 1.6 kg)" if sensitivity else ""))
+    jobs.help()
+    urdf_dir = folder / "urdf"
+    urdf_dir.mkdir(exist_ok=True)
+    remove_stale_temps(urdf_dir)
+    for chunk, job in urdf_jobs:
+        for name, text in zip(chunk, job.result()):
+            _write_if_changed(urdf_dir / f"{name}.urdf", text.encode())
+    bar.update("case URDFs")
+    flush(block=False)
     for name, df in tables.items():
         _write_if_changed(folder / name, table_bytes(df, allow_nan=True))
         paths[name] = folder / name
@@ -303,7 +312,7 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
     title, blocks = report_blocks(cfg, figures, tables)
     if swing is not None:
         markdown, swing_tables, png_job = swing
-        _write_if_changed(folder / "freeswing.png", png_job.result())
+        _write_if_changed(folder / "freeswing.png", png_job.result()[0])
         for name, data in swing_tables.items():
             _write_if_changed(folder / name, data)
         blocks += [rp.Block("markdown", markdown),

@@ -136,24 +136,31 @@ def plot_swing(swing: FreeSwing, modes: LinearModes | None = None, *, title: str
     return fig
 
 
-@style.styled()
 def plot_frequency_trends(table: pd.DataFrame) -> matplotlib.figure.Figure:
     """Simulated (markers) against linearised (lines) damped natural frequency of each mode
     over the factor R of each variable (the report's Figs. 5 and 7 trends; columns
-    ``variable, R, omega_d<i>_lin, omega_d<i>_sim``)."""
-    fig = style.new_figure(figsize=(11, 4.2))
-    axes = fig.subplots(1, 2)
-    style.fixed_layout(fig, 1, 2, left=0.6, wgap=0.7)
+    ``variable, R, omega_d<i>_lin, omega_d<i>_sim``): :func:`trends_plot`, drawn."""
+    from exopin.plots import panels
+
+    return panels.draw(trends_plot(table))
+
+
+def trends_plot(table: pd.DataFrame):
+    """:func:`plot_frequency_trends` as plain numbers (:class:`exopin.plots.panels.Plot`)."""
+    from exopin.plots.panels import Line, Panel, Plot
+
     markers = {"Je": "o", "N = 100R": "d", "l_Thigh": "x", "l_Shank": "*", "l_Thigh and l_Shank": "s"}
-    for i, ax in enumerate(axes):
+    shown = []
+    for i in range(2):
+        lines = []
         for var, g in table.groupby("variable", sort=False):
+            r = g["R"].to_numpy(dtype=float)
             lin_ = g[f"omega_d{i + 1}_lin"].to_numpy(dtype=float)
-            ax.plot(g["R"], np.where(lin_ > 0, lin_, np.nan), "-", lw=1, color="0.6")
-            ax.plot(g["R"], g[f"omega_d{i + 1}_sim"], markers[var], ls="none", label=var, ms=7)
-        ax.set_xscale("log", base=2)
-        ax.set_xlabel("factor R of the variable")
-        ax.set_ylabel(f"mode {i + 1} damped natural frequency [rad/s]")
-        ax.set_title(f"({'ab'[i]}) mode {i + 1}: markers simulated, lines linearised", fontsize=10)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="upper right")
-    return fig
+            lines.append(Line(r, np.where(lin_ > 0, lin_, np.nan), {"lw": 1, "color": "0.6"}, "-"))
+            lines.append(Line(r, g[f"omega_d{i + 1}_sim"].to_numpy(dtype=float),
+                              {"ls": "none", "label": var, "ms": 7}, markers[var]))
+        shown.append(Panel(f"({'ab'[i]}) mode {i + 1}: markers simulated, lines linearised",
+                           "factor R of the variable", f"mode {i + 1} damped natural frequency [rad/s]",
+                           tuple(lines), title_kwargs={"fontsize": 10}, xscale=("log", {"base": 2}),
+                           value_ticks=False, grid={"alpha": 0.3}, legend={"fontsize": 8, "loc": "upper right"}))
+    return Plot((11, 4.2), 1, 2, tuple(shown), layout={"left": 0.6, "wgap": 0.7})
