@@ -510,12 +510,13 @@ def test_same_files_whatever_the_number_of_workers(quick, tmp_path):
 
 @pytest.mark.slow
 def test_freeswing_section_in_a_worker_equals_in_process(quick, tmp_path):
-    """The free-swing section computed in a worker process or in this one: the same files.
+    """The free-swing section with its figure drawn in a worker process or in this one: the same files.
 
-    Both runs start from a copy of the quick run (the same configuration), so the figures are
-    kept (their manifest entries verify; rendering in a worker or here is the subject of
-    :func:`test_same_files_whatever_the_number_of_workers`): what is computed is the free-swing
-    section (in a worker with ``workers=2``, here with ``workers=1``), its files and the report."""
+    Both runs start from a copy of the quick run (the same configuration), so the paper's figures
+    are kept (their manifest entries verify; rendering in a worker or here is the subject of
+    :func:`test_same_files_whatever_the_number_of_workers`): what is made is the free-swing
+    section (its figure drawn by a worker with ``workers=2``, here with ``workers=1``), its
+    files and the report."""
     cfg = quick_config()
     a, b = tmp_path / "pool", tmp_path / "here"
     for folder in (a, b):

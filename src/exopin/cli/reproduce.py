@@ -24,10 +24,10 @@ def add_parser(sub, common):
     p.add_argument("--no-sensitivity", action="store_true", help="skip the mass and phase sensitivity tables")
     p.add_argument("--freeswing", action="store_true",
                    help="add the free-swing section: 45 small-amplitude swings of the unpowered leg "
-                        "against the Figs. 5 and 7 trends (a few seconds more: one vectorised integrator, in a worker)")
+                        "against the Figs. 5 and 7 trends (a second more: one vectorised integrator)")
     p.add_argument("--jobs", type=common.number(integer=True), default=None, metavar="N",
-                   help="processes in all: this one and N-1 workers rendering figures and computing the "
-                        "free swing alongside (default: the CPUs; 1: all in one process; same files either way)")
+                   help="processes in all: this one and N-1 workers drawing the figures while this one "
+                        "computes (default: the CPUs; 1: all in one process; same files either way)")
     common.add_limits(p)
     common.add_quiet(p)
     p.add_argument("-v", "--verbose", action="store_true",

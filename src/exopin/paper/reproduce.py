@@ -20,7 +20,6 @@ import pandas as pd
 
 from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_bytes, verify_digest
-from exopin.dynamics.regressor import kinematic_model
 from exopin.dynamics.trajectory import PaperSwing
 from exopin.leg.urdf import render_urdfs
 from exopin.paper import report as rp
@@ -134,12 +133,6 @@ def _verified(entry: object, digest: str, *paths: Path) -> bool:
     return isinstance(files, dict) and all(verify_digest(p, files.get(p.name)) for p in paths)
 
 
-def freeswing_job(base: LegDesign, progress=False, verbose: bool = False) -> tuple[str, dict[str, bytes], bytes]:
-    """The free-swing section of the report: ``(markdown, {csv name: bytes}, png bytes)``."""
-    markdown, tables, trends = freeswing_tables(base, progress, verbose)
-    return markdown, tables, trends_png(trends)
-
-
 def freeswing_tables(base: LegDesign, progress=False, verbose: bool = False) -> tuple[str, dict[str, bytes], pd.DataFrame]:
     """The free-swing section without its figure: ``(markdown, {csv name: bytes}, trends table)``."""
     from exopin.paper.freeswing import freeswing_report_section
@@ -148,13 +141,6 @@ def freeswing_tables(base: LegDesign, progress=False, verbose: bool = False) -> 
                                        figure=False)
     tables = {f"freeswing_{name}.csv": table_bytes(df, allow_nan=True) for name, df in section.tables.items()}
     return section.markdown, tables, section.tables["trends"]
-
-
-def trends_png(trends: pd.DataFrame) -> bytes:
-    """The free-swing section's figure (simulated vs linearised natural frequencies) as PNG bytes."""
-    from exopin.plots.freeswing import trends_plot
-
-    return panels.render(trends_plot(trends), ("png",), PNG_DPI)[0]
 
 
 def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER, config: StudyConfig | None = None,
@@ -175,13 +161,14 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
         progress: progress bars (None: only on a terminal).
         verbose: without a terminal, one line per stage on stderr.
         command: the command line to record in the report's provenance.
-        workers: processes in all: this one and ``workers - 1`` workers that render the figures
-            and compute the free-swing section while this one computes the study, then takes
-            back the queued jobs (None: the CPUs this process may use; 1: all here). The files
-            are the same bytes whatever the number.
+        workers: processes in all: this one and ``workers - 1`` workers that draw the figures
+            (sent as plain numbers, :func:`~exopin.paper.plot.figure_plot`) while this one
+            computes the study and the free swing; the case URDFs go to whichever is free first
+            (None: the CPUs this process may use; 1: all here). The files are the same bytes
+            whatever the number.
         jobs: a :class:`~exopin.jobs.Scheduler` already started (its workers prepared with
-            :func:`~exopin.paper.plot.warm_up` while the caller loaded the study), used instead
-            of making one of ``workers``; the caller stops it.
+            :func:`~exopin.plots.panels.warm_up` while the caller loaded the study, as ``exopin
+            reproduce`` does), used instead of making one of ``workers``; the caller stops it.
 
     Returns:
         Output name -> path.
@@ -209,18 +196,8 @@ def reproduce(outdir: str | os.PathLike[str], *, base: LegDesign = EXOROBOWALKER
     remove_stale_temps(folder)
     if jobs is not None:
         return _reproduce(folder, cfg, sensitivity, freeswing, progress, verbose, command, jobs)
-    _load_shared(cfg)
     with Scheduler(pool_size(workers) - 1, prepare=warm_up) as own:
         return _reproduce(folder, cfg, sensitivity, freeswing, progress, verbose, command, own)
-
-
-def _load_shared(cfg: StudyConfig) -> None:
-    """Load, before the workers fork, what this process and the free swing in a worker both need
-    (SciPy's linear algebra for the natural frequencies and modes; the template model behind
-    :func:`~exopin.dynamics.kinematic_model`), so that it is loaded once, not once in each."""
-    import scipy.linalg  # noqa: F401
-
-    kinematic_model(cfg.base)
 
 
 def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: bool, progress, verbose: bool,
