@@ -189,3 +189,15 @@ def test_start_forks_the_workers_before_any_job_and_prepare_may_be_named():
 
 def _note_prepared() -> None:
     PREPARED.append("named")
+
+
+def _fail_to_start() -> None:
+    raise RuntimeError("no matplotlib here")
+
+
+def test_a_worker_that_cannot_start_leaves_its_jobs_to_this_process():
+    RAN_HERE.clear()
+    with Scheduler(1, prepare=_fail_to_start) as jobs:
+        away = [jobs.submit(_quick, k, away=True) for k in range(3)]
+        assert [j.result() for j in away] == [(k, os.getpid()) for k in range(3)]
+    assert RAN_HERE == [0, 1, 2] and jobs.pool is None

@@ -48,12 +48,20 @@ class Job:
         self.local = Done(self.fn(*self.args))
 
     def result(self):
-        """The job's value: run here if still queued, else the worker's (waiting for it)."""
+        """The job's value: run here if still queued, else the worker's (waiting for it); run
+        here too if its worker died (the pool is broken: a worker that failed to start, or was
+        killed), so a lost worker costs time, not the run."""
+        from concurrent.futures.process import BrokenProcessPool
+
         while self.local is None:
             if self.scheduler.take(self):
                 break
             if self.handed.wait(0.1):  # a worker has it (or will: an ``away`` job waits its turn)
-                return self.future.result()
+                try:
+                    return self.future.result()
+                except BrokenProcessPool:
+                    self.scheduler.broken = True
+                    self.run_here()
         return self.local.value
 
     def done(self) -> bool:
