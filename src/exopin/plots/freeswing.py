@@ -150,6 +150,8 @@ def trends_plot(table: pd.DataFrame):
     from exopin.plots.panels import Line, Panel, Plot
 
     markers = {"Je": "o", "N = 100R": "d", "l_Thigh": "x", "l_Shank": "*", "l_Thigh and l_Shank": "s"}
+    factors = tuple(sorted({float(r) for r in table["R"]}))
+    ticks = (factors, tuple(f"{r:.3g}" for r in factors))  # the factors themselves, not powers of 2
     shown = []
     for i in range(2):
         lines = []
@@ -161,6 +163,6 @@ def trends_plot(table: pd.DataFrame):
                               {"ls": "none", "label": var, "ms": 7}, markers[var]))
         shown.append(Panel(f"({'ab'[i]}) mode {i + 1}: markers simulated, lines linearised",
                            "factor R of the variable", f"mode {i + 1} damped natural frequency [rad/s]",
-                           tuple(lines), title_kwargs={"fontsize": 10}, xscale=("log", {"base": 2}),
+                           tuple(lines), title_kwargs={"fontsize": 10}, xscale=("log", {"base": 2}), xticks=ticks,
                            value_ticks=False, grid={"alpha": 0.3}, legend={"fontsize": 8, "loc": "upper right"}))
     return Plot((11, 4.2), 1, 2, tuple(shown), layout={"left": 0.6, "wgap": 0.7})

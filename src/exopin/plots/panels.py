@@ -43,7 +43,8 @@ class Rule:
 
 @dataclass(frozen=True)
 class Panel:
-    """One panel: its lines, then its rules (in that order, which is the legend's order)."""
+    """One panel: its lines, then its rules (in that order, which is the legend's order);
+    ``xticks``: the x ticks and their labels (no minor ticks)."""
 
     title: str
     xlabel: str
@@ -53,6 +54,7 @@ class Panel:
     title_kwargs: dict[str, Any] = field(default_factory=dict)
     xlim: tuple[float, float] | None = None
     xscale: tuple[str, dict[str, Any]] | None = None
+    xticks: tuple[tuple[float, ...], tuple[str, ...]] | None = None
     value_ticks: bool = True
     grid: dict[str, Any] | None = None
     legend: dict[str, Any] | None = None
@@ -94,6 +96,9 @@ def draw(plot: Plot) -> Figure:
                 (ax.axvline if rule.vertical else ax.axhline)(rule.at, **rule.kwargs)
             if panel.xscale is not None:
                 ax.set_xscale(panel.xscale[0], **panel.xscale[1])
+            if panel.xticks is not None:  # these ticks only, labelled as given
+                ax.set_xticks(panel.xticks[0], panel.xticks[1])
+                ax.minorticks_off()
             ax.set_xlabel(panel.xlabel)
             ax.set_ylabel(panel.ylabel)
             ax.set_title(panel.title, **panel.title_kwargs)
