@@ -13,7 +13,7 @@ import pytest
 
 from exopin.analysis.sweep import omega_grid
 from exopin.paper import StudyConfig, all_figures, compute_figure
-from exopin.paper.plot import FORMATS, MARKER_SYMBOLS, PNG_DPI, draw, figure_bytes, figure_plot, render
+from exopin.paper.plot import FORMATS, MARKER_SYMBOLS, OMEGA_LABEL, PNG_DPI, draw, figure_bytes, figure_plot, render
 from exopin.plots import panels
 from exopin.plots.freeswing import plot_frequency_trends, trends_plot
 
@@ -69,6 +69,12 @@ def test_the_plot_carries_the_figures_numbers(figures):
     assert first.rules[0].at == fig9.markers[0] and first.rules[0].vertical
     assert first.rules[0].kwargs["label"] == f"{MARKER_SYMBOLS[0]} = {fig9.markers[0]:.2f} rad/s"
     drawn = draw(fig9, cfg)
+    drawn.canvas.draw()
+    for k, ax in enumerate(drawn.axes):  # one x axis for all six panels, labelled on the bottom row
+        bottom = k >= 4
+        assert ax.get_xlabel() == (OMEGA_LABEL if bottom else "")
+        assert any(t.get_visible() and t.get_text() for t in ax.get_xticklabels()) == bottom
+        assert ax.get_xlim() == drawn.axes[0].get_xlim()
     legend = drawn.legends[0]
     assert [t.get_text() for t in legend.get_texts()][:len(fig9.spec.cases)] == [c.label for c in fig9.spec.cases]
     assert len(legend.get_texts()) == len(fig9.spec.cases) + 2  # the cases, then both markers

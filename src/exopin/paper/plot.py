@@ -39,6 +39,9 @@ Greek letters, combining hat and subscripts, not mathtext: mathtext parses and l
 label glyph by glyph at each resolution, a sixth of the time a figure took to draw."""
 MARKER_SYMBOLS = ("\u03c9\u0302\u2081\u2099", "\u03c9\u0302\u2082\u2099")
 """The markers' symbols in the legends: omega-hat 1n (hip) and 2n (knee) of the paper."""
+ROW_GAP_INCHES = 0.45
+"""Gap between two rows of panels [in]: the panel title's height (the x axis is labelled on the
+bottom row only)."""
 LEGEND_ROW_INCHES = 0.2
 """Height of one row of the figure legend below the panels [in]."""
 
@@ -72,8 +75,8 @@ def figure_plot(data: FigureData, config: StudyConfig) -> Plot:
     ncol = min(n_labels, 4)
     legend_rows = -(-n_labels // ncol)
     return Plot((10, 3.3 * rows + 0.6), rows, 2, tuple(shown),
-                layout={"bottom": 0.55 + LEGEND_ROW_INCHES * legend_rows},
-                legend_below={"ncol": ncol, "fontsize": 8, "frameon": False})
+                layout={"bottom": 0.55 + LEGEND_ROW_INCHES * legend_rows, "hgap": ROW_GAP_INCHES},
+                legend_below={"ncol": ncol, "fontsize": 8, "frameon": False}, shared_x=True)
 
 
 def _minfreq_plot(data: FigureData) -> Plot:

@@ -64,7 +64,9 @@ class Panel:
 class Plot:
     """A figure of ``rows x cols`` panels placed by :func:`exopin.plots.style.fixed_layout` (``layout``
     its keyword arguments). ``legend_below``: the keyword arguments of one legend for the figure,
-    below the panels: the first panel's labelled lines and rules, then the second panel's last."""
+    below the panels: the first panel's labelled lines and rules, then the second panel's last.
+    ``shared_x``: every panel has the same x axis, labelled on the bottom row only (each label
+    and tick label drawn is a text laid out at each resolution)."""
 
     size: tuple[float, float]
     rows: int
@@ -72,6 +74,7 @@ class Plot:
     panels: tuple[Panel, ...]
     layout: dict[str, Any] = field(default_factory=dict)
     legend_below: dict[str, Any] | None = None
+    shared_x: bool = False
 
 
 def _agg_figure(size: tuple[float, float]) -> Figure:
@@ -89,7 +92,8 @@ def draw(plot: Plot) -> Figure:
     with style.context():
         fig = _agg_figure(plot.size)
         axes = fig.subplots(plot.rows, plot.cols, squeeze=False).flat
-        for ax, panel in zip(axes, plot.panels):
+        for k, (ax, panel) in enumerate(zip(axes, plot.panels)):
+            inner = plot.shared_x and k < (plot.rows - 1) * plot.cols
             for line in panel.lines:
                 ax.plot(line.x, line.y, *((line.fmt,) if line.fmt else ()), **line.kwargs)
             for rule in panel.rules:
@@ -99,7 +103,10 @@ def draw(plot: Plot) -> Figure:
             if panel.xticks is not None:  # these ticks only, labelled as given
                 ax.set_xticks(panel.xticks[0], panel.xticks[1])
                 ax.minorticks_off()
-            ax.set_xlabel(panel.xlabel)
+            if inner:
+                ax.tick_params(labelbottom=False)
+            else:
+                ax.set_xlabel(panel.xlabel)
             ax.set_ylabel(panel.ylabel)
             ax.set_title(panel.title, **panel.title_kwargs)
             if panel.xlim is not None:
