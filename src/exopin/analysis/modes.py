@@ -16,7 +16,7 @@ from exopin.leg.design import EXOROBOWALKER, LegDesign
 from exopin.leg.model import LegModel, as_leg
 from exopin.checks import check_number
 from exopin.dynamics.forward import FreeSwing, MAX_SPACING_CHANGE, free_swing, release_state
-from exopin.dynamics.linear import LinearModes, linear_modes, linearise, pairings
+from exopin.dynamics.linear import LinearModes, linear_modes, linearise, pair_modes
 
 _check = partial(check_number, error=SimulationError)
 
@@ -353,15 +353,14 @@ def stacked_modes(M: np.ndarray, K: np.ndarray, B: np.ndarray) -> tuple[np.ndarr
     eigenvalues of ``A = [[0, I], [-M^-1 K, -M^-1 B]]`` of the whole stack in one
     ``numpy.linalg.eig``, paired with the undamped modes by the largest total share of each
     pair's position part in its mode's shape over every admissible pairing (a complex
-    eigenvalue with its conjugate), as ``modes_from_matrices`` pairs them.
+    eigenvalue with its conjugate): :func:`~exopin.dynamics.linear.pair_modes`, which
+    ``modes_from_matrices`` uses too.
 
     Args:
         M: mass matrices, shape ``(count, n, n)``, symmetric positive definite.
         K: the stiffness, ``(n, n)`` or ``(count, n, n)``, symmetric.
         B: damping matrices, ``(count, n, n)``.
     """
-    import itertools
-
     import scipy.linalg
 
     M = np.asarray(M, dtype=float)
@@ -387,25 +386,7 @@ def stacked_modes(M: np.ndarray, K: np.ndarray, B: np.ndarray) -> tuple[np.ndarr
     A[:, n:, n:] = -Minv @ B
     ev, V = np.linalg.eig(A)
     ev, V = ev.astype(complex), V.astype(complex)
-    c = np.swapaxes(shapes, 1, 2) @ M @ V[:, :n, :]  # (count, modes, eigen)
-    share = np.abs(c) ** 2
-    share = share / np.maximum(share.sum(axis=1, keepdims=True), 1e-300)
-    cplx = np.abs(ev.imag) > 1e-12 * np.maximum(np.abs(ev), 1.0)
-    best = np.full(count, -np.inf)
-    chosen = np.zeros((count, n, 2), dtype=int)  # per mode, the indices of its pair
-    for p in pairings(list(range(2 * n))):
-        ok = np.ones(count, dtype=bool)
-        for a, b in p:
-            ok &= ~((cplx[:, a] | cplx[:, b])
-                    & (np.abs(ev[:, a] - np.conj(ev[:, b])) > 1e-8 * np.maximum(np.abs(ev[:, a]), 1.0)))
-        for perm in itertools.permutations(range(n)):
-            score = sum(share[:, m, a] + share[:, m, b] for (a, b), m in zip(p, perm))
-            take = ok & (score > best + 1e-12)
-            best = np.where(take, score, best)
-            for (a, b), m in zip(p, perm):
-                chosen[take, m] = (a, b)
-    if not np.all(np.isfinite(best)):  # not reachable for real matrices
-        raise SimulationError("linear modes: cannot pair the state-matrix eigenvalues")
+    chosen = pair_modes(ev, V, shapes, M)  # per mode, the indices of its pair
     pairs = np.take_along_axis(ev[:, None, :], chosen, axis=2)  # (count, modes, 2)
     first = np.where(pairs[..., 0].imag >= pairs[..., 1].imag, pairs[..., 0], pairs[..., 1])
     prod = np.real(pairs[..., 0] * pairs[..., 1])

@@ -5,7 +5,6 @@ See :mod:`exopin.dynamics.forward` for the equations (eq. 22 generalised)."""
 from __future__ import annotations
 
 import itertools
-import math
 from dataclasses import dataclass, field
 from functools import partial
 from typing import TYPE_CHECKING
@@ -98,42 +97,54 @@ def pairings(items: list[int]):
             yield [(a, items[k])] + p
 
 
-def _pair_eigenvalues(ev: np.ndarray, vecs: np.ndarray, shapes: np.ndarray, M: np.ndarray
-                      ) -> list[tuple[int, int]]:
-    """Group the 2n state eigenvalues into n index pairs, one per undamped mode.
+def pair_modes(ev: np.ndarray, vecs: np.ndarray, shapes: np.ndarray, M: np.ndarray) -> np.ndarray:
+    """Group the 2n state eigenvalues of each of a stack of problems into n index pairs, one per
+    undamped mode: ``(count, n, 2)`` indices into ``ev``'s last axis, in mode order.
 
     A complex eigenvalue pairs with its conjugate; real ones (overdamped) pair among
     themselves. Each eigenvector's position part ``u`` is expanded on the M-orthonormal
     undamped shapes (``c = Phi^T M u``); of all admissible pairings and assignments to
     modes, the one with the largest total share ``|c_i|^2 / |c|^2`` of each pair in its
-    mode is kept, so a mode keeps its label (its shape) as damping grows. Pairs are
-    returned in mode order, the eigenvalue with positive imaginary part first.
+    mode is kept (the first found, of those within 1e-12), so a mode keeps its label (its
+    shape) as damping grows.
+
+    Args:
+        ev: eigenvalues of the state matrices, ``(count, 2n)``.
+        vecs: their eigenvectors (columns), ``(count, 2n, 2n)``.
+        shapes: the undamped mode shapes (columns), ``(count, nv, n)``.
+        M: the mass matrices, ``(count, nv, nv)``.
     """
     ev = np.asarray(ev, dtype=complex)
-    n = shapes.shape[1]
-    nv = M.shape[0]
-    c = shapes.T @ M @ vecs[:nv]  # (modes, eigen)
+    count, n, nv = ev.shape[0], shapes.shape[2], M.shape[1]
+    c = np.swapaxes(shapes, 1, 2) @ M @ np.asarray(vecs, dtype=complex)[:, :nv, :]  # (count, modes, eigen)
     share = np.abs(c) ** 2
-    share = share / np.maximum(share.sum(axis=0, keepdims=True), 1e-300)
-
-    def is_cplx(x):
-        return abs(x.imag) > 1e-12 * max(abs(x), 1.0)
-
-    best, best_score = None, -math.inf
-    for p in pairings(list(range(len(ev)))):
-        if any((is_cplx(ev[a]) or is_cplx(ev[b])) and abs(ev[a] - np.conj(ev[b])) > 1e-8 * max(abs(ev[a]), 1.0)
-               for a, b in p):
-            continue
+    share = share / np.maximum(share.sum(axis=1, keepdims=True), 1e-300)
+    cplx = np.abs(ev.imag) > 1e-12 * np.maximum(np.abs(ev), 1.0)
+    best = np.full(count, -np.inf)
+    chosen = np.zeros((count, n, 2), dtype=int)
+    for p in pairings(list(range(ev.shape[1]))):
+        ok = np.ones(count, dtype=bool)
+        for a, b in p:
+            ok &= ~((cplx[:, a] | cplx[:, b])
+                    & (np.abs(ev[:, a] - np.conj(ev[:, b])) > 1e-8 * np.maximum(np.abs(ev[:, a]), 1.0)))
         for perm in itertools.permutations(range(n)):
-            score = sum(share[m, a] + share[m, b] for (a, b), m in zip(p, perm))
-            if score > best_score + 1e-12:
-                best_score = score
-                best = [None] * n
-                for pair, m in zip(p, perm):
-                    best[m] = pair
-    if best is None:  # not reachable for real matrices
+            score = sum(share[:, m, a] + share[:, m, b] for (a, b), m in zip(p, perm))
+            take = ok & (score > best + 1e-12)
+            best = np.where(take, score, best)
+            for (a, b), m in zip(p, perm):
+                chosen[take, m] = (a, b)
+    if not np.all(np.isfinite(best)):  # not reachable for real matrices
         raise SimulationError("linear modes: cannot pair the state-matrix eigenvalues")
-    return [(a, b) if ev[a].imag >= ev[b].imag else (b, a) for a, b in best]
+    return chosen
+
+
+def _pair_eigenvalues(ev: np.ndarray, vecs: np.ndarray, shapes: np.ndarray, M: np.ndarray
+                      ) -> list[tuple[int, int]]:
+    """:func:`pair_modes` of one problem: the pairs in mode order, the eigenvalue with positive
+    imaginary part first."""
+    ev = np.asarray(ev, dtype=complex)
+    chosen = pair_modes(ev[None], np.asarray(vecs)[None], shapes[None], M[None])[0]
+    return [(a, b) if ev[a].imag >= ev[b].imag else (b, a) for a, b in chosen.tolist()]
 
 
 def linear_modes(leg: LegModel | LegDesign | str | None = None, *, damping: bool = True,
