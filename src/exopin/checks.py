@@ -21,13 +21,17 @@ def is_real(value) -> bool:
 
 
 def _type_error(error: type[Exception]) -> type[Exception]:
-    """``error`` combined with ``TypeError`` (so ``except TypeError`` and ``except error`` both work)."""
+    """``error`` combined with ``TypeError`` (so ``except TypeError`` and ``except error`` both work):
+    the one of :mod:`exopin.exceptions` where there is one (``DesignTypeError``, ``ParameterTypeError``)."""
     if issubclass(error, TypeError):
         return error
     cached = _TYPE_ERRORS.get(error)
     if cached is None:
-        cached = type(error.__name__, (error, TypeError), {"__module__": error.__module__,
-                                                             "__doc__": error.__doc__})
+        from exopin import exceptions
+
+        known = [c for c in vars(exceptions).values() if isinstance(c, type) and c.__bases__ == (error, TypeError)]
+        cached = known[0] if known else type(error.__name__, (error, TypeError),
+                                             {"__module__": error.__module__, "__doc__": error.__doc__})
         _TYPE_ERRORS[error] = cached
     return cached
 

@@ -118,42 +118,29 @@ def derived_name(name: str, key: str, value: Any, *, scale: bool = False) -> str
 
 def check_number(value: Any, *, param: str, unit: str, low: float = 0.0, high: float,
                  allow_zero: bool = False) -> float:
-    """Return ``value`` as a float if it is finite and in range.
+    """Return ``value`` as a float if it is finite and in range: :func:`exopin.checks.check_number`
+    with :class:`~exopin.exceptions.DesignError`, and a decimal text read as its number.
 
     The accepted range is ``(low, high]``, or ``[low, high]`` with ``allow_zero``.
 
     Raises:
-        DesignError: naming ``param`` and the accepted range.
+        DesignError: naming ``param`` and the accepted range (``DesignTypeError`` for a value
+            that is not a number).
     """
-    if (type(value) is float and (low <= value if allow_zero else low < value) and value <= high
-            and math.isfinite(value)):
-        return value  # the common case, checked without building the message
-    lo_bracket = "[" if allow_zero else "("
-    accepted = f"a finite number in {lo_bracket}{low:g}, {high:g}] {unit}".rstrip()
-    from exopin.checks import is_real
+    from exopin.checks import check_number as check
 
     if isinstance(value, str):  # a decimal text goes through the one quantity parser ("1_0" is refused)
         from exopin.units import QuantityError, split_quantity
 
         try:
-            parsed, unit = split_quantity(value)
+            parsed, given_unit = split_quantity(value)
         except QuantityError as e:
             raise DesignError(f"{param}: {e}") from None
-        if unit:
+        if given_unit:
+            accepted = f"a finite number in {'[' if allow_zero else '('}{low:g}, {high:g}] {unit}".rstrip()
             raise DesignError(f"{param}: must be {accepted} (a plain number, SI units), got {value!r}")
         value = parsed
-    elif not is_real(value):
-        from exopin.exceptions import DesignTypeError
-
-        raise DesignTypeError(f"{param}: must be {accepted}, got {value!r}")
-    try:
-        x = float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise DesignError(f"{param}: must be {accepted}, got {value!r}") from None
-    ok = math.isfinite(x) and x <= high and (x >= low if allow_zero else x > low)
-    if not ok:
-        raise DesignError(f"{param}: must be {accepted}, got {value!r}")
-    return x
+    return check(value, param=param, unit=unit, low=low, high=high, low_open=not allow_zero, error=DesignError)
 
 
 @dataclass(frozen=True)
