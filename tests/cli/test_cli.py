@@ -18,7 +18,7 @@ import pytest
 
 import oracle as cf
 from conftest import leg_params, run_exopin
-from exopin.cli import main
+from exopin.cli import COMMANDS, main
 from exopin.leg.design import EXOROBOWALKER
 from exopin.leg.model import load_model
 from exopin.analysis.sweep import sweep
@@ -328,15 +328,19 @@ def test_sweep_to_stdout(capsys):
     assert math.isclose(df["omega"].iloc[-1], 10.0)
 
 
-def test_help_and_usage_errors_import_no_heavy_module():
-    """``exopin --help`` and a usage error list the commands without numpy, pandas, scipy,
-    matplotlib or Pinocchio (start-up under 0.3 s; issue 19), in a fresh interpreter."""
+@pytest.mark.parametrize("command", [None, *COMMANDS])
+def test_help_and_usage_errors_import_no_heavy_module(command):
+    """``exopin --help``, a usage error and each command's ``-h`` and unknown option answer
+    without numpy, pandas, scipy, matplotlib or Pinocchio (start-up under 0.3 s; issue 19), in a
+    fresh interpreter."""
     import subprocess
     import sys
 
+    argvs = ([["--help"], ["no-such-command"], []] if command is None
+             else [[command, "-h"], [command, "--no-such-option"]])
     code = ("import contextlib, io, sys\n"
             "from exopin.cli import main\n"
-            "for argv in (['--help'], ['no-such-command'], []):\n"
+            f"for argv in {argvs!r}:\n"
             "    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):\n"
             "        try:\n"
             "            main(argv)\n"

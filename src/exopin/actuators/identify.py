@@ -57,6 +57,7 @@ import numpy as np
 import pandas as pd
 import pinocchio as pin
 
+from exopin.choices import DERIVATIVE_RULES  # the command line's choices
 from exopin.leg.design import EXOROBOWALKER, LegDesign, check_name
 from exopin.dynamics import design_params
 from exopin.exceptions import DesignError, ExopinWarning, IdentificationError
@@ -72,7 +73,6 @@ PARAMETERS = IDENTIFIED
 :data:`exopin.leg.variants.PARAMETERS`)."""
 UNITS = {"m1": "kg", "m2": "kg", "Je_hip": "kg m^2", "Je_knee": "kg m^2", "tau_c_hip": "N m",
          "tau_c_knee": "N m", "b_hip": "N m s/rad", "b_knee": "N m s/rad"}
-DERIVATIVE_RULES = ("central", "spline")
 REQUIRED_COLUMNS = ("t", "q_hip", "q_knee", "tau_hip", "tau_knee")
 MOTION_TOL = 1e-3
 """A joint "moves" if some |qd| exceeds this [rad/s], "accelerates" if some |qdd| exceeds it [rad/s^2]."""

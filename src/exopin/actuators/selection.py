@@ -48,20 +48,14 @@ from exopin.io import atomic_write, check_output_path, write_table
 from exopin.analysis.metrics import METRICS
 from exopin.leg.model import JOINT_ROLES
 from exopin.analysis.sweep import SweepResult, evaluate
+# objectives and their units, joints, aggregates, band size: the command line's choices
+from exopin.choices import AGGREGATES, DEFAULT_N_OMEGA, JOINT_CHOICES, OBJECTIVES
 from exopin.dynamics.trajectory import DEFAULT_SAMPLES, PaperSwing, check_omega, check_samples
 
 JOINTS = JOINT_ROLES
 """The two actuated joints (:data:`exopin.leg.model.JOINT_ROLES`)."""
-OBJECTIVES: dict[str, str] = {
-    "power_mean_abs": "W", "power_rms": "W", "power_peak": "W", "power_mean": "W",
-    "torque_rms": "N m", "torque_peak": "N m", "torque_p2p": "N m", "magnitude_db": "dB",
-    "copper_loss": "W", "electrical_power": "W",
-}
-"""Objectives and their units (the sweep's metrics plus the electrical ones)."""
-JOINT_CHOICES = ("sum", "hip", "knee")
-AGGREGATES = ("mean", "max")
+
 DEFAULT_BAND = (2.0, 5.0)
-DEFAULT_N_OMEGA = 31
 REPORTED = ("power_mean_abs", "power_rms", "power_mean", "torque_rms", "copper_loss", "electrical_power")
 """Per-joint band values every ranking table carries (besides the objective)."""
 

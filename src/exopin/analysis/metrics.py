@@ -21,10 +21,10 @@ import math
 
 import numpy as np
 
+from exopin.choices import METRICS  # the command line's choices, in a module that loads nothing
 from exopin.leg.model import LegModel
 
-METRICS = ("magnitude_db", "torque_rms", "torque_peak", "torque_p2p", "power_rms",
-           "power_peak", "power_mean_abs", "power_mean")
+
 TORQUE_STATISTICS = ("torque_rms", "torque_peak", "torque_p2p")
 POWER_STATISTICS = ("power_rms", "power_peak", "power_mean_abs", "power_mean")
 DEFAULT_STATISTIC = "rms"

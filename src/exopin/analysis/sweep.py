@@ -23,10 +23,10 @@ from exopin.dynamics.regressor import IDEAL_P2P, Basis, MetricCurve, Params, des
 from exopin.exceptions import DesignError, ParameterError, TrajectoryError
 from exopin.analysis.metrics import METRICS, period_metrics
 from exopin.leg.model import JOINT_ROLES, LegModel, as_leg, load_model
+from exopin.choices import ENGINES  # the command line's choices, in a module that loads nothing
 from exopin.dynamics.trajectory import (DEFAULT_SAMPLES, HarmonicTrajectory, check_omega,
                                        check_samples, swing_for)
 
-ENGINES = ("regressor", "reference", "parallel")
 DEFAULT_OMEGA = (0.1, 10.0, 200)
 """Default frequency grid: 0.1 ... 10 rad/s, 200 points (the paper's range)."""
 

@@ -11,7 +11,7 @@ def add_parser(sub, common):
                     "along the gait cycle of Schwartz 2008's children (or a recorded CSV / C3D); writes "
                     "OUTDIR/gait.csv, summary.csv, figures and report.md / report.html.")
     # what the options need, imported only once the command is being built in full
-    from exopin.gait.study import DEFAULT_GAIT_SAMPLES
+    from exopin.choices import DEFAULT_GAIT_SAMPLES
 
     common.add_design_options(p, urdf_positional=True)
     g = p.add_argument_group("gait")

@@ -27,7 +27,7 @@ def add_parser(sub, common):
                     "bounded linear least squares on the joint-torque regressor, for known lengths. "
                     "Several recordings may be joined: time may jump.")
     # what the options need, imported only once the command is being built in full
-    from exopin.actuators.identify import DERIVATIVE_RULES
+    from exopin.choices import DERIVATIVE_RULES
     p.add_argument("log", metavar="LOG.csv", help="the log")
     p.add_argument("-o", "--output", metavar="ID.urdf", help="URDF of the identified design to write")
     p.add_argument("--table", metavar="CSV", help="also write the estimates as CSV")

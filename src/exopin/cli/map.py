@@ -99,8 +99,7 @@ def add_parser(sub, common):
                        epilog="Axes: NAME=START:STOP:NUM (linear), NAME=START:STOP:NUM:log or NAME=A,B,C, "
                               "e.g. --x ratio=30:200:50 --y mass_scale=0.5:2:50.")
     # what the options need, imported only once the command is being built in full
-    from exopin.analysis.metrics import METRICS
-    from exopin.analysis.sweep import ENGINES
+    from exopin.choices import ENGINES, METRICS
     p.add_argument("--x", required=True, metavar="NAME=VALUES", help="first design parameter and its values")
     p.add_argument("--y", required=True, metavar="NAME=VALUES", help="second design parameter and its values")
     p.add_argument("--metric", choices=METRICS, default="power_mean_abs", help="metric to map (power_mean_abs)")

@@ -11,7 +11,7 @@ def add_parser(sub, common):
                     "the feasible ones by an objective, and write the ranking (CSV) and a Pareto plot "
                     "(objective vs actuator mass).")
     # what the options need, imported only once the command is being built in full
-    from exopin.actuators.selection import AGGREGATES, DEFAULT_N_OMEGA, JOINT_CHOICES, OBJECTIVES
+    from exopin.choices import AGGREGATES, DEFAULT_N_OMEGA, JOINT_CHOICES, OBJECTIVES
     p.add_argument("--catalog", action="append", metavar="TOML",
                    help="catalog file (repeatable; 'builtin' is the shipped catalog, the default)")
     p.add_argument("--list", action="store_true", help="print the catalog's motors and gears and exit")

@@ -17,12 +17,12 @@ import pandas as pd
 
 from exopin.exceptions import GaitError
 from exopin.gait.fourier import DEFAULT_HARMONICS
+from exopin.choices import DEFAULT_GAIT_SAMPLES  # the command line's choices
 from exopin.gait.normative import CITATION, SPEEDS, NormativeGait, normative_gait
 from exopin.gait.stride import leg_length as _leg_length
 from exopin.gait.torques import KINDS, SUMMARY_METRICS, WALKING_NOTE, GaitTorques, check_assist, gait_torques
 from exopin.gait.trajectory import GaitTrajectory, derivative_peaks, normative_trajectory
 
-DEFAULT_GAIT_SAMPLES = 200
 FIGURES = {"angles": "angles.png", "torques": "torques.png", "power": "power.png"}
 
 
