@@ -538,7 +538,7 @@ def test_jobs_is_checked(tmp_path):
 def test_the_claims_at_the_designs_own_knee_mass_are_the_studys_claims():
     """What lets reproduce take the mass-range column's own-mass entry from the study's claims
     instead of computing them again: the same design, the same figures, the same verdicts."""
-    from exopin.paper.claims import check_claims, claims_at_mass
+    from exopin.paper.claims import check_claims, claims_at_mass, claims_at_masses
     from exopin.paper.study import study_markers
 
     cfg = quick_config()
@@ -548,3 +548,7 @@ def test_the_claims_at_the_designs_own_knee_mass_are_the_studys_claims():
     own = {c.id: bool(c.holds) for c in check_claims(figures, cfg)}
     assert claims_at_mass(cfg, cfg.base.knee.mass, set(figures)) == own
     assert own != claims_at_mass(cfg, 0.6, set(figures))  # a verdict the mass moves (fig8-db-grows-with-mass)
+    # claims_at_masses takes the own-mass entry from the verdicts it is given, and computes the others
+    known = {"marker": True}
+    got = claims_at_masses(cfg, (0.6, cfg.base.knee.mass), set(figures), own=known)
+    assert got[cfg.base.knee.mass] is known and got[0.6] == claims_at_mass(cfg, 0.6, set(figures))

@@ -486,10 +486,16 @@ def check_claims(figures: dict[int, FigureData], cfg: StudyConfig) -> list[Claim
     return rows
 
 
-def claims_at_masses(cfg: StudyConfig, knee_masses=KNEE_MASS_RANGE,
-                     figure_numbers=None) -> dict[float, dict[str, bool]]:
-    """``holds`` of every claim with the standard design's m_knee set to each of ``knee_masses``."""
-    return {float(mk): claims_at_mass(cfg, mk, figure_numbers) for mk in knee_masses}
+def claims_at_masses(cfg: StudyConfig, knee_masses=KNEE_MASS_RANGE, figure_numbers=None,
+                     own: dict[str, bool] | None = None) -> dict[float, dict[str, bool]]:
+    """``holds`` of every claim with the standard design's m_knee set to each of ``knee_masses``.
+
+    ``own``: the verdicts already known at the design's own m_knee (:func:`check_claims` of the
+    same figures): that entry is taken from them instead of computed again (the same design,
+    the same figures).
+    """
+    return {float(mk): own if own is not None and mk == cfg.base.knee.mass
+            else claims_at_mass(cfg, mk, figure_numbers) for mk in knee_masses}
 
 
 def claims_at_mass(cfg: StudyConfig, knee_mass: float, figure_numbers=None) -> dict[str, bool]:
@@ -520,21 +526,19 @@ def _mass_note(by_mass: dict[float, dict[str, bool]], cid: str) -> tuple[bool | 
 
 def claims_table(figures: dict[int, FigureData], cfg: StudyConfig, *,
                  mass_range: tuple[float, ...] | None = KNEE_MASS_RANGE,
-                 by_mass: dict[float, dict[str, bool]] | None = None,
-                 rows: list[Claim] | None = None) -> pd.DataFrame:
+                 by_mass: dict[float, dict[str, bool]] | None = None) -> pd.DataFrame:
     """Every checked claim as a table with the columns :data:`COLUMNS`.
 
     ``paper_value`` quotes the paper (:data:`PAPER_QUOTES`, ``source`` says where);
     ``margin`` > 0 means inside the tolerance; ``holds_for_mass_range`` repeats the
     check with m_knee at each value of ``mass_range`` (None: not computed, the
     column is empty). ``by_mass``: those checks already made
-    (:func:`claims_at_masses` of ``mass_range`` and the figures given); ``rows``: the claims
-    already checked (:func:`check_claims` of the figures given).
+    (:func:`claims_at_masses` of ``mass_range`` and the figures given).
     """
-    if rows is None:
-        rows = check_claims(figures, cfg)
+    rows = check_claims(figures, cfg)
     if by_mass is None:
-        by_mass = claims_at_masses(cfg, mass_range, figure_numbers=set(figures)) if mass_range else {}
+        own = {c.id: bool(c.holds) for c in rows}
+        by_mass = claims_at_masses(cfg, mass_range, figure_numbers=set(figures), own=own) if mass_range else {}
     records = []
     for c in rows:
         where, quote = PAPER_QUOTES.get(c.id, ("", ""))

@@ -23,7 +23,7 @@ from exopin.io import atomic_write, check_output_dir, remove_stale_temps, table_
 from exopin.dynamics.trajectory import PaperSwing
 from exopin.leg.urdf import render_urdfs
 from exopin.paper import report as rp
-from exopin.paper.claims import KNEE_MASS_RANGE, check_claims, claims_at_mass, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
+from exopin.paper.claims import KNEE_MASS_RANGE, claims_table, fig8_claims, fig9_power_statistics, fig10_claims
 from exopin.paper.figures import all_figures, fig8, fig10
 from exopin.jobs import Scheduler, pool_size
 from exopin.paper.plot import FIG7_REFERENCE_BAND, FORMATS, PNG_DPI, figure_plot, warm_up
@@ -263,13 +263,9 @@ def _reproduce(folder: Path, cfg: StudyConfig, sensitivity: bool, freeswing: boo
         bar.update("mass sensitivity")
         tables["sensitivity_phase.csv"] = sensitivity_phase(cfg)
         bar.update("phase sensitivity")
-    # the claims at each m_knee of the range, here: the workers load matplotlib, not the study (at the
-    # design's own m_knee they are the study's own claims: the same design, the same figures)
-    own = check_claims(figures, cfg)
-    by_mass = {float(mk): ({c.id: bool(c.holds) for c in own} if mk == cfg.base.knee.mass
-                           else claims_at_mass(cfg, mk, set(figures)))
-               for mk in (KNEE_MASS_RANGE if sensitivity else ())}
-    tables = {"claims.csv": claims_table(figures, cfg, mass_range=None, by_mass=by_mass, rows=own), **tables}
+    # the claims, and at each m_knee of the range, here: the workers load matplotlib, not the study
+    tables = {"claims.csv": claims_table(figures, cfg, mass_range=KNEE_MASS_RANGE if sensitivity else None),
+              **tables}
     bar.update("claims" + (" (and at m_knee 0.6 ... 1.6 kg)" if sensitivity else ""))
     jobs.help()
     urdf_dir = folder / "urdf"
