@@ -71,16 +71,15 @@ def run(args) -> int:
     from exopin.jobs import Scheduler, pool_size
 
     check_output_dir(args.output, create=False)
-    check_samples(args.samples)
+    samples = check_samples(args.samples)
     # the workers start now: each loads matplotlib while this process loads the study
     with Scheduler(pool_size(args.jobs) - 1, prepare=WARM_UP).start() as jobs:
-        return _run(args, jobs)
+        return _run(args, samples, jobs)
 
 
-def _run(args, jobs) -> int:
+def _run(args, samples: int, jobs) -> int:
     from exopin.paper import StudyConfig, reproduce
     from exopin.analysis.sweep import omega_grid
-    from exopin.dynamics.trajectory import check_samples
 
     from exopin.cli import Common
 
@@ -88,7 +87,6 @@ def _run(args, jobs) -> int:
     from exopin.limits import check_work
     from exopin.paper.reproduce import MIN_OMEGAS
 
-    samples = check_samples(args.samples)
     if not MIN_OMEGAS <= args.n_omega <= 100_000:
         raise TrajectoryError(f"n-omega: must be an integer in [{MIN_OMEGAS}, 100000] (the study locates "
                               f"minima and bands on the grid), got {args.n_omega}")
@@ -107,7 +105,7 @@ def _run(args, jobs) -> int:
         raise DesignError(f"{given or 'design'}: the study varies this design and one of its cases is out of "
                           f"range ({e}); give a value nearer the standard design") from None
     cfg = StudyConfig(base=base, trajectory=Common.trajectory_from_args(args),
-                      samples=check_samples(args.samples), omegas=omega_grid(0.1, 10.0, args.n_omega),
+                      samples=samples, omegas=grid,
                       derivative=args.derivative, torque_metric=f"torque_{args.torque_stat}",
                       power_metric=f"power_{args.power_stat}", engine=args.engine)
     paths = reproduce(args.output, config=cfg, sensitivity=not args.no_sensitivity, freeswing=args.freeswing,

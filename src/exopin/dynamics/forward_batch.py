@@ -97,13 +97,12 @@ def _dop853_coefficients():
     name = "scipy.integrate._ivp.dop853_coefficients"
     if name in sys.modules:
         return sys.modules[name]
-    scipy_spec = importlib.util.find_spec("scipy")
-    path = Path(scipy_spec.origin).parent / "integrate" / "_ivp" / "dop853_coefficients.py"
-    spec = importlib.util.spec_from_file_location("exopin._dop853_coefficients", path)
-    if spec is None or not path.is_file():  # another layout: the package import
+    path = Path(importlib.util.find_spec("scipy").origin).parent / "integrate" / "_ivp" / "dop853_coefficients.py"
+    if not path.is_file():  # another layout: the package import
         from scipy.integrate._ivp import dop853_coefficients
 
         return dop853_coefficients
+    spec = importlib.util.spec_from_file_location("exopin._dop853_coefficients", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
